@@ -1,0 +1,47 @@
+# The fault detector's verdict on one analysis window, with the features it rests on.
+
+string VERDICT_HEALTHY = "healthy"
+string VERDICT_FAULT = "fault"
+string VERDICT_UNDETERMINED = "fault_type_undetermined"
+string VERDICT_NO_DATA = "no_data"
+
+# stamp: simulated time of the window's first sample.
+std_msgs/Header header
+
+# Accelerometer-stream index of the window's first sample and the window length [-].
+uint64 window_first_sample_index
+uint32 window_sample_count
+
+# One of the VERDICT_* constants [-].
+string verdict
+
+# Fault type (as in FaultState) and stage when the verdict is "fault"; "" and 0 otherwise [-].
+string fault_type
+uint8 stage
+
+# Classifier confidence in [0, 1] [-].
+float64 confidence
+
+# Shaft (pinion) rotation frequency and mesh frequency used for the analysis [Hz].
+float64 shaft_frequency
+float64 mesh_frequency
+
+# Sideband orders k of f_m + k*f_r1 (negative k: lower sidebands) and their levels relative to the mesh line [dB].
+int32[] sideband_orders
+float64[] sideband_levels_db
+
+# Highest order k whose sidebands on both sides stand above the local noise floor [-].
+uint32 sideband_extent
+
+# Time-domain indicators of the window: RMS [m/s^2], kurtosis, crest factor, FM4 and NA4 [-].
+float64 rms
+float64 kurtosis
+float64 crest_factor
+float64 fm4
+float64 na4
+
+# Occupied phase-portrait area relative to the healthy baseline [-].
+float64 phase_area_ratio
+
+# Human-readable explanation of the verdict.
+string summary

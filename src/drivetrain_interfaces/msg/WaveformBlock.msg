@@ -1,0 +1,25 @@
+# A block of uniformly sampled, multichannel data: one step of a stream (torque, speed, accelerations).
+# Consecutive blocks of one stream satisfy next.first_sample_index == this.first_sample_index + sample_count;
+# anything else is a gap (or an overlap) that a consumer must report.
+
+# stamp: simulated time of the first sample (ROS time on the graph's /clock); frame_id: the sensor's frame.
+std_msgs/Header header
+
+# Samples per second of every channel [Hz]. Must be > 0 and constant along a stream.
+float64 sample_rate
+
+# Index of the first sample of this block, counted from the start of the stream (0-based) [-].
+uint64 first_sample_index
+
+# Number of samples (rows) in this block [-].
+uint32 sample_count
+
+# Name of each channel, e.g. "pinion_accel_y" [-].
+string[] channel_names
+
+# SI unit of each channel as text, e.g. "m/s^2", "N*m", "rad/s" (REP-103) [-].
+string[] channel_units
+
+# Samples, row-major: data[i * len(channel_names) + c] is sample i of channel c, in that channel's unit.
+# len(data) == sample_count * len(channel_names).
+float64[] data

@@ -1,0 +1,20 @@
+from setuptools import find_packages, setup
+
+package_name = "motor_node"
+
+setup(
+    name=package_name,
+    version="0.1.0",
+    packages=find_packages(exclude=["test"]),
+    data_files=[
+        ("share/ament_index/resource_index/packages", ["resource/" + package_name]),
+        ("share/" + package_name, ["package.xml"]),
+    ],
+    install_requires=["setuptools"],
+    zip_safe=True,
+    maintainer="drivetrain-twin maintainers",
+    maintainer_email="maintainers@drivetrain-twin.dev",
+    description="SPWM V/f inverter and dq induction motor model, published as torque and speed streams.",
+    license="Apache-2.0",
+    entry_points={"console_scripts": ["motor_node = motor_node.node:main"]},
+)
