@@ -1,0 +1,222 @@
+"""Time-varying mesh stiffness by the potential energy method (the paper's eqs. 1-9 and Fig. 3).
+
+Single tooth pair: Hertz contact (eq. 2), bending, shear and axial compression of each tooth (eqs. 3-5,
+with A_x = t L and I_x = t^3 L / 12 for the section thickness t, 2 h_x when intact), and the gear body of each
+gear (eq. 7, Sainsot et al. 2004), all in series (eq. 9). The mesh stiffness at a pinion angle sums the pairs
+in contact; pinion tooth 0 carries the fault.
+
+The beam integrals are evaluated for every contact position at once from cumulative sums over the tooth's
+sections: for a contact at d, int_0^d (d - x)^2 / t^3 dx = d^2 C0(d) - 2 d C1(d) + C2(d) with
+Cn(d) = int_0^d x^n / t^3 dx. The sections are cells with their edges on every crack point, so a step in
+thickness is integrated exactly (midpoint rule per cell).
+"""
+from __future__ import annotations
+
+import math
+import warnings
+from dataclasses import dataclass
+
+import numpy as np
+
+from .faults import Fault, MeshingCase, meshing_cases
+from .geometry import GearPairParameters, GearParameters, MeshGeometry, ToothProfile
+
+# Table 1 (Sainsot et al. 2004): X* = A/theta_f^2 + B h_f^2 + C h_f/theta_f + D/theta_f + E h_f + F
+BODY_COEFFICIENTS = {
+    "L": (-5.574e-5, -1.9986e-3, -2.3015e-4, 4.7702e-3, 0.0271, 6.8045),
+    "M": (60.111e-5, 28.100e-3, -83.431e-4, -9.9256e-3, 0.1624, 0.9086),
+    "P": (-50.952e-5, 185.50e-3, 0.0538e-4, 53.300e-3, 0.2895, 0.9236),
+    "Q": (-6.2042e-5, 9.0889e-3, -4.0964e-4, 7.8297e-3, -0.1472, 0.6904),
+}
+# The range of gear proportions the polynomial was fitted on (as reported with the fit and warned about by
+# published implementations): outside it the body term is an extrapolation.
+BODY_FIT_RANGE_HF = (1.4, 7.0)
+BODY_FIT_RANGE_THETA_F = (0.01, 0.12)  # [rad]
+
+MIN_SECTION_THICKNESS = 1e-9  # [m] a section a crack has cut through carries (almost) nothing
+
+
+def body_coefficients(gear: GearParameters, root_half_angle: float) -> dict[str, float]:
+    """L*, M*, P*, Q* of eq. (8).
+
+    h_f and theta_f follow Sainsot et al., where the polynomial comes from: h_f = r_f / r_int (root radius over
+    bore radius, > 1) and theta_f = the tooth's half angle on the root circle (alpha_3 here). The paper's
+    sentence after eq. (8) states the inverse ratio; with it h_f < 1 lies outside the fitted range and the
+    body compliance comes out negative for these gears, so we take Sainsot's definition.
+    """
+    hf = gear.root_radius / gear.bore_radius
+    theta = root_half_angle
+    if not (BODY_FIT_RANGE_HF[0] <= hf <= BODY_FIT_RANGE_HF[1]
+            and BODY_FIT_RANGE_THETA_F[0] <= theta <= BODY_FIT_RANGE_THETA_F[1]):
+        warnings.warn(f"gear body polynomial used outside its fitted range: h_f = {hf:.2f} (fitted "
+                      f"{BODY_FIT_RANGE_HF}), theta_f = {theta:.4f} rad (fitted {BODY_FIT_RANGE_THETA_F})",
+                      RuntimeWarning, stacklevel=3)
+    return {name: a / theta ** 2 + b * hf ** 2 + c * hf / theta + d / theta + e * hf + f
+            for name, (a, b, c, d, e, f) in BODY_COEFFICIENTS.items()}
+
+
+@dataclass(frozen=True)
+class ToothCompliance:
+    """Per-unit-face-width compliances [m/N * m] of one tooth for contacts at load angles alpha_1."""
+
+    bending: np.ndarray
+    shear: np.ndarray
+    axial: np.ndarray
+    body: np.ndarray
+    carries_load: np.ndarray  # False where the contact point has no load path (spalled / broken)
+
+    @property
+    def total(self) -> np.ndarray:
+        return np.where(self.carries_load, self.bending + self.shear + self.axial + self.body, np.inf)
+
+
+class ToothModel:
+    """Compliance of one tooth (possibly faulty) as a function of its load angle alpha_1."""
+
+    def __init__(self, gear: GearParameters, youngs_modulus: float, shear_modulus: float,
+                 fault: Fault = Fault(), cells: int = 3000):
+        self.profile = profile = ToothProfile(gear)
+        self.youngs_modulus, self.shear_modulus = youngs_modulus, shear_modulus
+        self.cases: list[MeshingCase] = meshing_cases(fault, profile)
+        breaks = {0.0, profile.x_tip, profile.d1}
+        for case in self.cases:
+            breaks.update((case.d_lo, case.d_hi))
+            for rule in case.rules or ():
+                breaks.update((rule.x_lo, rule.x_hi))
+        breaks = np.array(sorted(b for b in breaks if 0.0 <= b <= profile.x_tip))
+        edges = np.union1d(np.linspace(0.0, profile.x_tip, cells + 1), breaks)
+        self.edges = edges
+        xm, dx = 0.5 * (edges[1:] + edges[:-1]), np.diff(edges)
+        hm = profile.half_thickness(xm)
+        self._case_starts = np.array([c.d_lo for c in self.cases])
+        # Per case: cumulative C0, C1, C2 (bending) and S0 (shear) at the cell edges.
+        self._cumulative = []
+        for case in self.cases:
+            if case.rules is None:
+                self._cumulative.append(None)
+                continue
+            t = 2.0 * hm
+            for rule in case.rules:
+                inside = (xm >= rule.x_lo) & (xm < rule.x_hi)
+                t = np.where(inside, rule.thickness(xm, hm), t)
+            t = np.maximum(t, MIN_SECTION_THICKNESS)
+            w3 = dx / t ** 3
+            self._cumulative.append(np.vstack([_cumsum0(w3), _cumsum0(w3 * xm), _cumsum0(w3 * xm ** 2),
+                                               _cumsum0(dx / t)]))
+        self._axial = _cumsum0(dx / (2.0 * hm))  # the paper keeps axial compression unchanged by cracks
+        self._body = body_coefficients(gear, profile.alpha3)
+
+    def contact_height(self, alpha1):
+        """d: distance from the root to the contact point along the centre line."""
+        return self.profile.x_of_alpha(alpha1)
+
+    def compliance(self, alpha1) -> ToothCompliance:
+        alpha1 = np.asarray(alpha1, dtype=float)
+        E, G = self.youngs_modulus, self.shear_modulus
+        d = self.profile.x_of_alpha(alpha1)
+        h = self.profile.h_of_alpha(alpha1)
+        c, s = np.cos(alpha1), np.sin(alpha1)
+        case_index = np.clip(np.searchsorted(self._case_starts, d, side="right") - 1, 0, len(self.cases) - 1)
+        bending = np.zeros_like(d)
+        shear = np.zeros_like(d)
+        carries = np.ones(d.shape, dtype=bool)
+        for i, cum in enumerate(self._cumulative):
+            sel = case_index == i
+            if not np.any(sel):
+                continue
+            if cum is None:
+                carries[sel] = False
+                continue
+            di = d[sel]
+            c0, c1, c2, s0 = (np.interp(di, self.edges, row) for row in cum)
+            ci, si, hi = c[sel], s[sel], h[sel]
+            bending[sel] = 12.0 / E * (ci ** 2 * (di ** 2 * c0 - 2.0 * di * c1 + c2)
+                                       - 2.0 * ci * si * hi * (di * c0 - c1) + si ** 2 * hi ** 2 * c0)
+            shear[sel] = 1.2 * ci ** 2 / G * s0
+        axial = s ** 2 / E * np.interp(d, self.edges, self._axial)
+        gear = self.profile.gear
+        u_f = d + self.profile.root_chord_height - h * np.tan(alpha1) - gear.root_radius
+        ratio = u_f / self.profile.root_thickness
+        k = self._body
+        body = c ** 2 / E * (k["L"] * ratio ** 2 + k["M"] * ratio + k["P"] * (1.0 + k["Q"] * np.tan(alpha1) ** 2))
+        return ToothCompliance(bending, shear, axial, body, carries)
+
+
+def _cumsum0(values: np.ndarray) -> np.ndarray:
+    return np.concatenate([[0.0], np.cumsum(values)])
+
+
+class PairStiffnessModel:
+    """Stiffness of one tooth pair along the line of action; the pinion tooth may carry a fault."""
+
+    def __init__(self, pair: GearPairParameters = GearPairParameters(), fault: Fault = Fault()):
+        self.pair, self.fault = pair, fault
+        self.mesh = MeshGeometry(pair)
+        E, G = pair.material.youngs_modulus, pair.material.shear_modulus
+        self.healthy_pinion_tooth = ToothModel(pair.pinion, E, G)
+        self.pinion_tooth = ToothModel(pair.pinion, E, G, fault) if fault != Fault() else self.healthy_pinion_tooth
+        self.gear_tooth = ToothModel(pair.gear, E, G)
+        nu = pair.material.poisson_ratio
+        self.hertz_compliance = 4.0 * (1.0 - nu ** 2) / (math.pi * E)  # eq. (2), per unit face width
+
+    def stiffness(self, s, faulty: bool = True) -> np.ndarray:
+        """k_t of eq. (9) [N/m] for contacts at line-of-action positions s [m]."""
+        s = np.asarray(s, dtype=float)
+        pinion = self.pinion_tooth if faulty else self.healthy_pinion_tooth
+        c1 = pinion.compliance(self.mesh.load_angle(s, on_pinion=True)).total
+        c2 = self.gear_tooth.compliance(self.mesh.load_angle(s, on_pinion=False)).total
+        compliance = self.hertz_compliance + c1 + c2
+        return self.pair.face_width / compliance  # 1/inf -> 0 where the faulty tooth carries nothing
+
+    def pinion_contact_height(self, s) -> np.ndarray:
+        """d of the contact on the pinion tooth for line-of-action positions s."""
+        return self.pinion_tooth.contact_height(self.mesh.load_angle(s, on_pinion=True))
+
+
+@dataclass(frozen=True)
+class MeshStiffnessTable:
+    """Mesh stiffness over one pinion revolution on a uniform angle grid; look it up by pinion angle."""
+
+    angles: np.ndarray  # [rad] 0 <= angle < 2 pi, uniform
+    stiffness: np.ndarray  # [N/m]
+    pairs_in_contact: np.ndarray  # [-] pairs touching (a broken tooth counts as touching nothing)
+
+    @property
+    def resolution(self) -> float:
+        return float(self.angles[1] - self.angles[0])
+
+    def __call__(self, pinion_angle) -> np.ndarray:
+        """Linear interpolation, periodic in 2 pi."""
+        return np.interp(np.mod(pinion_angle, 2.0 * math.pi), self.angles, self.stiffness, period=2.0 * math.pi)
+
+
+def mesh_stiffness(pair: GearPairParameters = GearPairParameters(), fault: Fault = Fault(),
+                   resolution: float = math.radians(0.1)) -> MeshStiffnessTable:
+    """The synthesised mesh stiffness (Fig. 3) of ``pair`` with ``fault`` on pinion tooth 0.
+
+    Pinion angle 0 is the entry of the faulty tooth into mesh. This is the call a node makes when the fault
+    changes.
+    """
+    n = int(round(2.0 * math.pi / resolution))
+    angles = np.arange(n) * (2.0 * math.pi / n)
+    model = PairStiffnessModel(pair, fault)
+    teeth = pair.pinion.teeth
+    s = np.stack([model.mesh.contact_position(angles, j) for j in range(teeth)])  # (teeth, n)
+    in_mesh = ~np.isnan(s)
+    k = np.zeros_like(s)
+    k[0, in_mesh[0]] = model.stiffness(s[0, in_mesh[0]], faulty=True)
+    others = in_mesh[1:]
+    k[1:][others] = model.stiffness(s[1:][others], faulty=False)
+    return MeshStiffnessTable(angles, k.sum(axis=0), (k > 0).sum(axis=0))
+
+
+def iso6336_single_stiffness(pair: GearPairParameters) -> float:
+    """ISO 6336-1 single stiffness c' [N/(m*m)] (per metre of face width) for solid, unshifted spur gears.
+
+    c' = C_M C_R C_B c'_th with the theoretical c'_th = 1/q' (method B) and C_M = 0.8, C_R = C_B = 1.
+    A sanity anchor for the potential-energy model, not a target.
+    """
+    z1, z2 = pair.pinion.teeth, pair.gear.teeth
+    q = 0.04723 + 0.15551 / z1 + 0.25791 / z2  # [mm um / N], profile shift terms zero
+    c_th = 1.0 / q  # [N / (mm um)]
+    return 0.8 * c_th * 1e9  # N/(mm um) -> N/m per m of face width

@@ -1,0 +1,195 @@
+"""Issue 3: potential-energy mesh stiffness, healthy and every fault stage, against the paper's words."""
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+from gear_sim_node.faults import (STAGES, Fault, FaultType, FlankFractureGeometry, InteriorFatigueGeometry,
+                                  flank_fracture_points)
+from gear_sim_node.geometry import GearPairParameters, GearParameters, MeshGeometry
+from gear_sim_node.mesh_stiffness import PairStiffnessModel, iso6336_single_stiffness, mesh_stiffness
+
+PAIR = GearPairParameters()
+MESH = MeshGeometry(PAIR)
+S = np.linspace(MESH.s_start, MESH.s_end, 6001)  # contact positions along the line of action
+HEALTHY = PairStiffnessModel(PAIR)
+K_HEALTHY = HEALTHY.stiffness(S)
+D = HEALTHY.pinion_contact_height(S)  # contact height on the faulty tooth [m]
+MM = 1e-3
+# Faulty and healthy teeth are integrated on different section grids (cells end on every crack point), so
+# "equal to healthy" means equal within the quadrature error, a few 1e-9 here.
+SAME = 1e-7
+
+
+def ratio_to_healthy(fault_type, stage, **geometry):
+    model = PairStiffnessModel(PAIR, Fault(fault_type, stage, **geometry))
+    return model.stiffness(S) / K_HEALTHY
+
+
+def at(d_mm, curve):
+    return float(np.interp(d_mm * MM, D, curve))
+
+
+# --- geometry -------------------------------------------------------------------------------------------
+def test_geometry_matches_the_hand_computed_figures():
+    assert PAIR.pinion.base_radius == pytest.approx(78.93e-3, abs=0.01e-3)
+    assert PAIR.gear.base_radius == pytest.approx(214.25e-3, abs=0.01e-3)
+    assert (PAIR.pinion.tip_radius, PAIR.gear.tip_radius) == pytest.approx((92e-3, 236e-3))
+    assert MESH.centre_distance == pytest.approx(0.312)
+    assert MESH.contact_ratio == pytest.approx(1.67, abs=0.01)
+
+
+def test_contact_runs_from_near_the_base_circle_to_the_tip():
+    assert D[0] > HEALTHY.pinion_tooth.profile.d1  # starts just above the base circle (pinion root < base)
+    assert D[-1] == pytest.approx(HEALTHY.pinion_tooth.profile.x_tip, rel=1e-9)
+    assert np.all(np.diff(D) > 0)
+
+
+# --- healthy --------------------------------------------------------------------------------------------
+def test_healthy_mesh_stiffness_is_periodic_with_the_mesh_period():
+    per_mesh = 200
+    table = mesh_stiffness(PAIR, resolution=MESH.mesh_angle / per_mesh)
+    np.testing.assert_allclose(np.roll(table.stiffness, -per_mesh), table.stiffness, rtol=1e-9)
+
+
+def test_healthy_mesh_alternates_double_and_single_pair_zones_with_a_step():
+    table = mesh_stiffness(PAIR, resolution=MESH.mesh_angle / 2000)
+    pairs = table.pairs_in_contact
+    assert set(np.unique(pairs)) == {1, 2}
+    assert np.mean(pairs == 2) == pytest.approx(MESH.contact_ratio - 1.0, abs=2e-3)
+    # The step: every double-pair value lies above every single-pair value, by a large margin.
+    single, double = table.stiffness[pairs == 1], table.stiffness[pairs == 2]
+    assert double.min() > 1.4 * single.max()
+    # Two zone changes per mesh period: 2 * 21 per revolution.
+    assert np.count_nonzero(np.diff(pairs, append=pairs[0])) == 2 * PAIR.pinion.teeth
+
+
+def test_stiffness_scales_linearly_with_face_width():
+    wide = dataclasses.replace(PAIR, face_width=2 * PAIR.face_width)
+    np.testing.assert_allclose(PairStiffnessModel(wide).stiffness(S), 2 * K_HEALTHY, rtol=1e-12)
+
+
+def test_iso6336_anchor_is_reported_not_forced():
+    single_zone = (S > MESH.s_end - MESH.base_pitch) & (S < MESH.s_start + MESH.base_pitch)
+    per_width = K_HEALTHY[single_zone].max() / PAIR.face_width
+    ratio = per_width / iso6336_single_stiffness(PAIR)
+    print(f"healthy single-pair stiffness {per_width / 1e9:.2f} N/(mm um), ISO 6336 c' "
+          f"{iso6336_single_stiffness(PAIR) / 1e9:.2f}: ratio {ratio:.3f}")
+    assert 0.5 < ratio < 1.5  # the same order of magnitude: a units or geometry slip would fail this
+
+
+def test_body_polynomial_warns_outside_its_fitted_range():
+    tiny_bore = dataclasses.replace(PAIR, pinion=GearParameters(teeth=21, module=8e-3, bore_radius=5e-3))
+    with pytest.warns(RuntimeWarning, match="outside its fitted range"):
+        PairStiffnessModel(tiny_bore)
+
+
+# --- tooth flank fracture -------------------------------------------------------------------------------
+TFF = flank_fracture_points(FlankFractureGeometry(), HEALTHY.pinion_tooth.profile)
+d1, d2, d3, d4, d6 = (TFF[k] / MM for k in ("d1", "d2", "d3", "d4", "d6"))
+
+
+def test_tff_stage1_equals_healthy_until_d2_and_falls_after_it():
+    r = ratio_to_healthy("flank_fracture", 1)
+    before, after = D < d2 * MM, D > (d2 + 0.5) * MM
+    np.testing.assert_allclose(r[before], 1.0, rtol=SAME)
+    assert np.all(r[after] < 0.999)
+    crack_zone = (D > d2 * MM) & (D < d6 * MM)
+    assert np.all(np.diff(r[crack_zone]) <= 1e-12), "the deficit grows as the contact climbs the crack"
+
+
+def test_tff_stage2_drops_to_near_zero_before_the_crack_meets_the_flank_and_jumps_after():
+    r = ratio_to_healthy("flank_fracture", 2)
+    np.testing.assert_allclose(r[D < d2 * MM], 1.0, rtol=SAME)
+    assert at(d3 - 0.05, r) < 0.02
+    assert at(d3 + 0.05, r) > 0.5
+    assert np.all(r[D > d3 * MM] < 1.0)
+
+
+def test_tff_stage3_is_zero_between_d4_and_d3():
+    r = ratio_to_healthy("flank_fracture", 3)
+    spalled = (D > d4 * MM) & (D < d3 * MM)
+    assert np.all(r[spalled] == 0.0)
+    assert np.all(r[D < d2 * MM] < 1.0)  # "gradually decreases compared with the healthy gear" early on
+    assert np.all(r[D > d3 * MM] > 0.0) and np.all(r[D > d3 * MM] < 0.8)
+
+
+def test_tff_stage4_is_zero_after_d4():
+    r = ratio_to_healthy("flank_fracture", 4)
+    assert np.all(r[D > d4 * MM] == 0.0)
+    assert np.all((r[D < d4 * MM] > 0.0) & (r[D < d4 * MM] < 1.0))
+
+
+def test_tff_synthesised_stiffness_is_never_zero():
+    for stage in STAGES[FaultType.FLANK_FRACTURE]:
+        table = mesh_stiffness(PAIR, Fault("flank_fracture", stage))
+        assert table.stiffness.min() > 0.3 * mesh_stiffness(PAIR).stiffness.min(), stage
+
+
+# --- tooth interior fatigue fracture --------------------------------------------------------------------
+TIFF = InteriorFatigueGeometry()
+d7, d8, d9 = TIFF.d7 / MM, TIFF.d8 / MM, TIFF.d9 / MM
+
+
+def test_tiff_stage1_equal_early_lower_in_the_crack_zone_partly_recovers_after_d8():
+    r = ratio_to_healthy("interior_fatigue", 1)
+    np.testing.assert_allclose(r[D < d7 * MM], 1.0, rtol=SAME)
+    crack = (D > (d7 + 0.2) * MM) & (D < d8 * MM)
+    assert np.all(r[crack] < 0.99)
+    just_below, just_above = at(d8 - 0.02, r), at(d8 + 0.02, r)
+    assert just_above > just_below + 0.01, (just_below, just_above)
+    assert np.all(r[D > d8 * MM] < 1.0)
+
+
+def test_tiff_stage2_equals_healthy_until_d9_and_is_zero_after():
+    r = ratio_to_healthy("interior_fatigue", 2)
+    np.testing.assert_allclose(r[D < d9 * MM], 1.0, rtol=SAME)
+    assert np.all(r[D > d9 * MM] == 0.0)
+
+
+def test_tiff_stage2_synthesised_stiffness_reaches_zero():
+    assert mesh_stiffness(PAIR, Fault("interior_fatigue", 2)).stiffness.min() == 0.0
+
+
+# --- tooth root fracture --------------------------------------------------------------------------------
+def test_trf_stages_are_pointwise_ordered_and_stage4_is_zero_over_the_broken_tooth():
+    curves = [np.ones_like(S)] + [ratio_to_healthy("root_fracture", st) for st in (1, 2, 3, 4)]
+    for before, after in zip(curves, curves[1:]):
+        assert np.all(after <= before + 1e-12)
+        assert np.any(after < before - 1e-3)
+    assert np.all(curves[4] == 0.0)
+    table = mesh_stiffness(PAIR, Fault("root_fracture", 4))
+    assert table.stiffness.min() == 0.0  # the broken tooth's single-pair zone loses contact
+
+
+# --- all faults -----------------------------------------------------------------------------------------
+@pytest.mark.parametrize("fault_type", ["root_fracture", "flank_fracture", "interior_fatigue"])
+def test_loss_of_mean_stiffness_grows_with_the_stage(fault_type):
+    healthy_mean = mesh_stiffness(PAIR).stiffness.mean()
+    losses = [1.0 - mesh_stiffness(PAIR, Fault(fault_type, st)).stiffness.mean() / healthy_mean
+              for st in STAGES[FaultType(fault_type)]]
+    assert losses[0] > 0
+    assert all(b > a for a, b in zip(losses, losses[1:])), losses
+
+
+def test_fault_stage_outside_its_type_is_refused_with_the_allowed_stages():
+    with pytest.raises(ValueError, match="interior_fatigue has stages 1, 2; got 3"):
+        Fault("interior_fatigue", 3)
+    with pytest.raises(ValueError):
+        Fault("tooth_wear", 1)
+
+
+def test_crack_geometry_that_breaks_the_papers_order_is_refused():
+    bad = FlankFractureGeometry(d4=14.0e-3, d6=13.0e-3)
+    with pytest.raises(ValueError, match="d5 < d1 < d2 < d4 < d6 < d3"):
+        PairStiffnessModel(PAIR, Fault("flank_fracture", 2, flank_fracture=bad))
+    too_wide = InteriorFatigueGeometry(gamma=math.radians(85.0))
+    with pytest.raises(ValueError, match="wider than the tooth"):
+        PairStiffnessModel(PAIR, Fault("interior_fatigue", 1, interior_fatigue=too_wide))
+
+
+def test_table_lookup_is_periodic_in_the_pinion_angle():
+    table = mesh_stiffness(PAIR, Fault("root_fracture", 3))
+    angles = np.linspace(0, 2 * math.pi, 97)
+    np.testing.assert_allclose(table(angles + 4 * math.pi), table(angles), rtol=1e-12)
