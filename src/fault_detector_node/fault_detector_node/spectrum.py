@@ -1,0 +1,47 @@
+"""Amplitude spectra and spectral line levels of sampled signals (signals only: no simulator imports)."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.signal import get_window
+
+
+@dataclass(frozen=True)
+class AmplitudeSpectrum:
+    frequencies: np.ndarray  # [Hz]
+    amplitudes: np.ndarray  # peak amplitude of a sinusoid at that frequency, in the signal's unit
+
+    @property
+    def resolution(self) -> float:
+        return float(self.frequencies[1] - self.frequencies[0])
+
+    def line(self, frequency: float, search_bins: int = 1) -> float:
+        """Largest amplitude within +-search_bins of ``frequency`` (the line's level)."""
+        centre = int(round(frequency / self.resolution))
+        lo, hi = max(centre - search_bins, 0), min(centre + search_bins + 1, len(self.amplitudes))
+        return float(self.amplitudes[lo:hi].max())
+
+    def peak_frequency(self, frequency: float, search_bins: int = 1) -> float:
+        centre = int(round(frequency / self.resolution))
+        lo = max(centre - search_bins, 0)
+        return float(self.frequencies[lo + int(np.argmax(self.amplitudes[lo:centre + search_bins + 1]))])
+
+    def floor(self, frequency: float, half_width: float, exclude: float) -> float:
+        """Median level in [f - half_width, f + half_width] outside +-exclude of f: the local noise floor."""
+        distance = np.abs(self.frequencies - frequency)
+        band = (distance <= half_width) & (distance > exclude)
+        return float(np.median(self.amplitudes[band]))
+
+
+def amplitude_spectrum(samples: np.ndarray, sample_rate: float, window: str = "flattop") -> AmplitudeSpectrum:
+    """One-sided amplitude spectrum of a window of samples, scaled so that a sinusoid reads its amplitude.
+
+    The flat-top window keeps a line's level within 0.01 dB wherever it falls between bins, at the price of
+    a main lobe about +-4 bins wide; use "hann" for finer separation.
+    """
+    samples = np.asarray(samples, dtype=np.float64)
+    n = samples.shape[0]
+    w = get_window(window, n, fftbins=True)
+    spectrum = np.abs(np.fft.rfft((samples - samples.mean()) * w)) * 2.0 / w.sum()
+    return AmplitudeSpectrum(np.fft.rfftfreq(n, 1.0 / sample_rate), spectrum)

@@ -1,0 +1,47 @@
+"""Simulated accelerometers: the fine-step accelerations filtered, decimated to the output rate, plus noise.
+
+The anti-aliasing filter is a linear-phase FIR (Kaiser window) with its passband edge at 0.4 of the output
+rate and at least 80 dB of stopband attenuation above the output Nyquist frequency; it keeps its state
+between blocks, so block after block gives the same samples as one long run.
+"""
+from __future__ import annotations
+
+import numpy as np
+from scipy import signal
+
+
+class Accelerometer:
+    def __init__(self, fine_rate: float, output_rate: float, channels: int, noise_std: float = 0.0,
+                 seed: int = 0):
+        ratio = fine_rate / output_rate
+        if abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:
+            raise ValueError(f"output rate {output_rate} Hz must divide the integration rate {fine_rate} Hz")
+        if noise_std < 0:
+            raise ValueError(f"sensor noise must be a non-negative standard deviation, got {noise_std}")
+        self.decimation = int(round(ratio))
+        self.output_rate = output_rate
+        self.noise_std = noise_std
+        self._rng = np.random.default_rng(seed)
+        if self.decimation > 1:
+            nyquist = 0.5 * output_rate
+            numtaps, beta = signal.kaiserord(80.0, (nyquist - 0.8 * nyquist) / (0.5 * fine_rate))
+            numtaps |= 1  # odd: integer group delay
+            self.taps = signal.firwin(numtaps, 0.9 * nyquist, window=("kaiser", beta), fs=fine_rate)
+        else:
+            self.taps = np.array([1.0])
+        self._zi = np.zeros((len(self.taps) - 1, channels))
+        self._phase = 0  # fine samples to skip before the next output sample
+
+    @property
+    def group_delay(self) -> float:
+        """Delay of the filter [s] (the output lags the physical accelerations by this much)."""
+        return (len(self.taps) - 1) / 2 / (self.output_rate * self.decimation)
+
+    def process(self, fine: np.ndarray) -> np.ndarray:
+        """Fine-step accelerations (n, channels) -> output-rate samples (m, channels)."""
+        filtered, self._zi = signal.lfilter(self.taps, 1.0, fine, axis=0, zi=self._zi)
+        picked = filtered[self._phase::self.decimation]
+        self._phase = (self._phase - fine.shape[0]) % self.decimation
+        if self.noise_std > 0:
+            picked = picked + self._rng.normal(0.0, self.noise_std, picked.shape)
+        return picked

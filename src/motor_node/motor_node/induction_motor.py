@@ -1,0 +1,190 @@
+"""Induction motor: the dq model of the paper's eqs. (24)-(26), fed by the inverter, stepped block by block.
+
+Frame: stator-fixed (omega = 0 in eq. 24), so the inverter's voltages enter after a Clarke transform and no
+angle has to be tracked. States are the four flux linkages. The rotor's electrical speed is
+``omega_r = p * omega_mech``.
+
+Readings of Table 5 (../shared/NOTES.md): the table's "stator/rotor inductance" 0.002191 H are the leakage
+inductances, and eq. (25) needs self inductances, L_s = L_ls + L_m and L_r = L_lr + L_m. We keep the table's
+L_m = 0.07641 H (the same machine is usually quoted with 0.07614 H; the difference moves the rated speed by
+well under 1 rpm). ``p`` in eq. (26) is the number of pole *pairs* (the factor 1.5 p belongs to the
+amplitude-invariant transform with pole pairs); the machine is 4-pole, p = 2, 1800 rpm synchronous at 60 Hz.
+
+The model is electrical only: the shaft speed comes from outside (the gear model, which carries the rotor
+inertia with the pinion), the electromagnetic torque goes out. This is the split the co-simulation uses.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .jit import kernel
+
+from .inverter import InverterParameters, advance_supply, step_voltage
+
+
+@dataclass(frozen=True)
+class MotorParameters:
+    stator_resistance: float = 0.2761  # [ohm] R_s
+    rotor_resistance: float = 0.1645  # [ohm] R_r
+    stator_leakage_inductance: float = 0.002191  # [H] L_ls
+    rotor_leakage_inductance: float = 0.002191  # [H] L_lr
+    mutual_inductance: float = 0.07641  # [H] L_m
+    pole_pairs: int = 2  # [-]
+    friction: float = 0.01771  # [N m s] viscous friction of the rotor (Table 5's F)
+    # [kg m^2] Not in Table 5: the value quoted for the same 20 HP machine. The gear model adds it to J_1.
+    rotor_inertia: float = 0.102
+
+    @property
+    def stator_inductance(self) -> float:
+        return self.stator_leakage_inductance + self.mutual_inductance
+
+    @property
+    def rotor_inductance(self) -> float:
+        return self.rotor_leakage_inductance + self.mutual_inductance
+
+    def as_array(self) -> np.ndarray:
+        return np.array([self.stator_resistance, self.rotor_resistance, self.stator_inductance,
+                         self.rotor_inductance, self.mutual_inductance, self.pole_pairs], dtype=np.float64)
+
+
+# Indices into MotorParameters.as_array() and into the motor state vector
+M_RS, M_RR, M_LS, M_LR, M_LM, M_P = range(6)
+S_PSI_DS, S_PSI_QS, S_PSI_DR, S_PSI_QR, S_THETA, S_FREQ, S_TARGET = range(7)
+MOTOR_STATE_SIZE = 7
+
+
+@kernel
+def motor_derivatives(mp, psi_ds, psi_qs, psi_dr, psi_qr, u_ds, u_qs, omega_mech):
+    """d(psi)/dt of eq. (24) in the stationary frame, and the torque of eq. (26)."""
+    ls, lr, lm = mp[M_LS], mp[M_LR], mp[M_LM]
+    det = ls * lr - lm * lm
+    i_ds = (lr * psi_ds - lm * psi_dr) / det
+    i_qs = (lr * psi_qs - lm * psi_qr) / det
+    i_dr = (ls * psi_dr - lm * psi_ds) / det
+    i_qr = (ls * psi_qr - lm * psi_qs) / det
+    omega_r = mp[M_P] * omega_mech
+    d_ds = u_ds - mp[M_RS] * i_ds
+    d_qs = u_qs - mp[M_RS] * i_qs
+    d_dr = -mp[M_RR] * i_dr - omega_r * psi_qr
+    d_qr = -mp[M_RR] * i_qr + omega_r * psi_dr
+    torque = 1.5 * mp[M_P] * (psi_ds * i_qs - psi_qs * i_ds)
+    return d_ds, d_qs, d_dr, d_qr, torque
+
+
+@kernel
+def motor_torque(mp, state):
+    return motor_derivatives(mp, state[0], state[1], state[2], state[3], 0.0, 0.0, 0.0)[4]
+
+
+@kernel
+def motor_block(mp, ip, state, first_step, n, dt, speed, load, inertia, friction):
+    """Advance ``state`` in place by n RK4 steps from the shaft speed ``speed`` at the block start.
+
+    With ``inertia`` > 0 the speed within the block is predicted by a rigid shaft of that inertia driven by
+    the motor's own torque against ``load`` and viscous ``friction``; with ``inertia`` = 0 it is held.
+    Returns the torque per step, as the mean of its values at the start and end of the step (the best
+    constant stand-in for the torque over the step, which is how the gear model takes it).
+    """
+    torque = np.empty(n)
+    t_start = motor_torque(mp, state)
+    rate = 1.0 / inertia if inertia > 0.0 else 0.0
+    w = speed
+    for k in range(n):
+        t = (first_step + k) * dt
+        u_ds, u_qs = step_voltage(ip, t, dt, state[S_THETA], state[S_FREQ])
+        a, b, c, d = state[0], state[1], state[2], state[3]
+        k1 = motor_derivatives(mp, a, b, c, d, u_ds, u_qs, w)
+        w1 = rate * (k1[4] - load - friction * w)
+        w2_ = w + 0.5 * dt * w1
+        k2 = motor_derivatives(mp, a + 0.5 * dt * k1[0], b + 0.5 * dt * k1[1], c + 0.5 * dt * k1[2],
+                               d + 0.5 * dt * k1[3], u_ds, u_qs, w2_)
+        w2 = rate * (k2[4] - load - friction * w2_)
+        w3_ = w + 0.5 * dt * w2
+        k3 = motor_derivatives(mp, a + 0.5 * dt * k2[0], b + 0.5 * dt * k2[1], c + 0.5 * dt * k2[2],
+                               d + 0.5 * dt * k2[3], u_ds, u_qs, w3_)
+        w3 = rate * (k3[4] - load - friction * w3_)
+        w4_ = w + dt * w3
+        k4 = motor_derivatives(mp, a + dt * k3[0], b + dt * k3[1], c + dt * k3[2], d + dt * k3[3],
+                               u_ds, u_qs, w4_)
+        w4 = rate * (k4[4] - load - friction * w4_)
+        for i in range(4):
+            state[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+        w += dt / 6.0 * (w1 + 2.0 * w2 + 2.0 * w3 + w4)
+        state[S_THETA], state[S_FREQ] = advance_supply(ip, dt, state[S_THETA], state[S_FREQ], state[S_TARGET])
+        t_end = motor_torque(mp, state)
+        torque[k] = 0.5 * (t_start + t_end)
+        t_start = t_end
+    return torque
+
+
+@dataclass
+class MotorModel:
+    """The inverter-fed motor, advanced block by block from its carried state (one fixed step ``dt``).
+
+    In the co-simulation the motor learns the shaft speed only at block boundaries. Holding it over a block
+    makes the exchange unstable for blocks longer than a few ms: near synchronous speed the torque changes by
+    about 60 N m per rad/s, so the shaft's electromechanical time constant is ~2 ms. With
+    ``driven_inertia`` set (the inertia the shaft drives beyond the rotor, referred to the motor shaft) the
+    motor predicts the speed within a block with a rigid-shaft model, from its own torque and a load torque
+    estimated from the last two speed measurements; each block starts again from the measured speed.
+    """
+
+    dt: float
+    motor: MotorParameters = field(default_factory=MotorParameters)
+    inverter: InverterParameters = field(default_factory=InverterParameters)
+    supply_frequency: float = 60.0  # [Hz] initial setpoint
+    start_from_standstill: bool = True  # the supply starts at 0 Hz and ramps to the setpoint (else: at it)
+    driven_inertia: float | None = None  # [kg m^2] None: hold the measured speed over each block
+
+    def __post_init__(self):
+        if not 0 < self.dt <= 1.0 / (8 * self.inverter.carrier_frequency):
+            raise ValueError(f"step {self.dt} s too coarse for a {self.inverter.carrier_frequency} Hz carrier")
+        self._mp = self.motor.as_array()
+        self._ip = self.inverter.as_array()
+        self.state = np.zeros(MOTOR_STATE_SIZE)
+        self.set_supply_frequency(self.supply_frequency)
+        self.state[S_FREQ] = 0.0 if self.start_from_standstill else self.supply_frequency
+        self.step_index = 0
+        self._previous = None  # (speed measured at the last block start, that block's mean torque, its steps)
+
+    def set_supply_frequency(self, frequency: float) -> None:
+        """New setpoint [Hz]; the inverter ramps to it at ``inverter.frequency_ramp``."""
+        if not 0.0 <= frequency <= 2.0 * self.inverter.rated_frequency:
+            raise ValueError(f"supply frequency must lie in [0, {2 * self.inverter.rated_frequency}] Hz")
+        self.state[S_TARGET] = frequency
+
+    @property
+    def frequency(self) -> float:
+        return float(self.state[S_FREQ])
+
+    def advance(self, n: int, shaft_speed: float) -> np.ndarray:
+        """n steps from the shaft speed [rad/s] measured at the block start; returns torque per step [N m]."""
+        inertia, load = 0.0, 0.0
+        friction = self.motor.friction
+        if self.driven_inertia is not None:
+            inertia = self.motor.rotor_inertia + self.driven_inertia
+            if self._previous is not None:
+                speed_before, torque_before, steps = self._previous
+                duration = steps * self.dt
+                load = (torque_before - friction * 0.5 * (speed_before + shaft_speed)
+                        - inertia * (shaft_speed - speed_before) / duration)
+        torque = motor_block(self._mp, self._ip, self.state, self.step_index, n, self.dt, float(shaft_speed),
+                             load, inertia, friction)
+        self._previous = (float(shaft_speed), float(torque.mean()), n)
+        self.step_index += n
+        return torque
+
+    def stator_currents(self) -> tuple[float, float]:
+        """(i_alpha, i_beta) [A] of the present state."""
+        mp = self._mp
+        det = mp[M_LS] * mp[M_LR] - mp[M_LM] ** 2
+        psi = self.state
+        return ((mp[M_LR] * psi[0] - mp[M_LM] * psi[2]) / det, (mp[M_LR] * psi[1] - mp[M_LM] * psi[3]) / det)
+
+
+def synchronous_speed(frequency: float, pole_pairs: int) -> float:
+    """Mechanical synchronous speed [rad/s]."""
+    return 2.0 * math.pi * frequency / pole_pairs
