@@ -9,7 +9,7 @@ setup:
 	@tools/setup_env.sh
 
 test: setup
-	@$(RUN) python -m pytest tests $(PYTEST_ARGS)
+	@$(RUN) python -m pytest $(PYTEST_ARGS)
 
 demo: setup
 	@$(RUN) python tools/demo.py

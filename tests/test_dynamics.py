@@ -13,7 +13,7 @@ from gear_sim_node.drivetrain import (RATED_MOTOR_TORQUE, CoupledDrivetrain, Dri
                                       cosimulate, rated_load_torque)
 from gear_sim_node.faults import Fault
 from gear_sim_node.gear_dynamics import TH1, TH2
-from motor_node.induction_motor import MotorModel, MotorParameters
+from motor_node.induction_motor import MotorModel, MotorParameters, ShaftMeasurement
 from motor_node.inverter import InverterParameters
 
 CONFIG = DrivetrainConfig()
@@ -174,9 +174,10 @@ def test_coupled_run_in_blocks_equals_one_long_run():
 
 
 def test_motor_and_gear_models_in_blocks_equal_one_long_run():
-    torque = MotorModel(CONFIG.dt).advance(20000, 50.0)
+    shaft = ShaftMeasurement(speed=50.0, torque=0.0)
+    torque = MotorModel(CONFIG.dt).advance(20000, shaft).torque
     motor = MotorModel(CONFIG.dt)
-    np.testing.assert_array_equal(np.concatenate([motor.advance(n, 50.0) for n in (7000, 13000)]), torque)
+    np.testing.assert_array_equal(np.concatenate([motor.advance(n, shaft).torque for n in (7000, 13000)]), torque)
     one = GearPair(CONFIG).advance(torque).data
     gears = GearPair(CONFIG)
     np.testing.assert_array_equal(np.concatenate([gears.advance(torque[:5000]).data,
@@ -206,10 +207,10 @@ def test_accelerometer_filter_rejects_what_would_alias():
 
 
 # --- co-simulation against the coupled reference -------------------------------------------------------
-def test_cosimulation_in_10ms_blocks_matches_the_coupled_reference():
+def test_cosimulation_in_5ms_blocks_matches_the_coupled_reference():
     rate = CONFIG.integration_rate
     settle, record = int(3.5 * rate), int(1.0 * rate)
-    co = cosimulate(CONFIG, Fault(), settle + record, block_steps=1000)
+    co = cosimulate(CONFIG, Fault(), settle + record, block_steps=500)
     ref = CoupledDrivetrain(CONFIG).advance(settle + record)
     results = []
     for run in (co, ref):

@@ -1,5 +1,6 @@
 """Issue 2: the workspace is a real ROS 2 Jazzy workspace; DDS carries our messages across processes."""
 import os
+import re
 import subprocess
 
 import numpy as np
@@ -54,7 +55,8 @@ def test_ament_index_finds_each_executable_where_ros2_run_looks(package, ros_nod
 
     help_run = subprocess.run([executable, "--help"], capture_output=True, text=True, timeout=30)
     assert help_run.returncode == 0, help_run.stderr
-    assert "Status:" in help_run.stdout
+    # what it does and how far it is implemented: its parameters, or the status of a node still to come
+    assert re.search(r"^(Parameters|Status):", help_run.stdout, re.MULTILINE), help_run.stdout
 
     proc = start_process(executable)
     try:

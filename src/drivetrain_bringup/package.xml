@@ -14,6 +14,10 @@
   <exec_depend>drivetrain_interfaces</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
 
+  <exec_depend>launch</exec_depend>
+  <exec_depend>launch_ros</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>
+
   <test_depend>python3-pytest</test_depend>
 
   <export>

@@ -8,11 +8,13 @@ from __future__ import annotations
 import argparse
 import signal
 import sys
+import threading
 from typing import Callable
 
 import rclpy
-from rclpy.executors import ExternalShutdownException
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
+from rclpy.signals import SignalHandlerOptions
 
 
 def run_node(make_node: Callable[[], Node], description: str, argv: list[str] | None = None) -> int:
@@ -23,17 +25,24 @@ def run_node(make_node: Callable[[], Node], description: str, argv: list[str] | 
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     parser.parse_args(rclpy.utilities.remove_ros_args(argv)[1:])
-    rclpy.init(args=argv)
-    # SIGTERM (what a process supervisor sends) shuts down like SIGINT.
-    signal.signal(signal.SIGTERM, lambda *_: rclpy.try_shutdown())
+    # Our own SIGINT/SIGTERM handling instead of rclpy's: rclpy's handler shuts the context down at once,
+    # and the node could then no longer log its closing summary (rosout needs the context).
+    rclpy.init(args=argv, signal_handler_options=SignalHandlerOptions.NO)
+    stop = threading.Event()
+    for signum in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(signum, lambda *_: stop.set())
     node = None
+    executor = SingleThreadedExecutor()
     try:
         node = make_node()
-        rclpy.spin(node)
+        executor.add_node(node)
+        while not stop.is_set() and rclpy.ok():
+            executor.spin_once(timeout_sec=0.1)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
         if node is not None:
+            executor.remove_node(node)
             node.destroy_node()
         rclpy.try_shutdown()
     return 0

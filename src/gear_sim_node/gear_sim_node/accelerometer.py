@@ -1,12 +1,14 @@
 """Simulated accelerometers: the fine-step accelerations filtered, decimated to the output rate, plus noise.
 
 The anti-aliasing filter is a linear-phase FIR (Kaiser window) with its passband edge at 0.4 of the output
-rate and at least 80 dB of stopband attenuation above the output Nyquist frequency; it keeps its state
-between blocks, so block after block gives the same samples as one long run.
+rate and at least 80 dB of stopband attenuation above the output Nyquist frequency. It is evaluated only at
+the kept samples (polyphase decimation: 1/decimation of the work of filtering every fine sample) and keeps
+the last fine samples between blocks, so block after block gives the same samples as one long run.
 """
 from __future__ import annotations
 
 import numpy as np
+from numpy.lib.stride_tricks import sliding_window_view
 from scipy import signal
 
 
@@ -29,7 +31,8 @@ class Accelerometer:
             self.taps = signal.firwin(numtaps, 0.9 * nyquist, window=("kaiser", beta), fs=fine_rate)
         else:
             self.taps = np.array([1.0])
-        self._zi = np.zeros((len(self.taps) - 1, channels))
+        self._history = np.zeros((len(self.taps) - 1, channels))  # the fine samples before this block
+        self._reversed_taps = self.taps[::-1].copy()
         self._phase = 0  # fine samples to skip before the next output sample
 
     @property
@@ -39,8 +42,12 @@ class Accelerometer:
 
     def process(self, fine: np.ndarray) -> np.ndarray:
         """Fine-step accelerations (n, channels) -> output-rate samples (m, channels)."""
-        filtered, self._zi = signal.lfilter(self.taps, 1.0, fine, axis=0, zi=self._zi)
-        picked = filtered[self._phase::self.decimation]
+        extended = np.concatenate([self._history, fine])
+        taps = len(self.taps)
+        # windows[j] holds the fine samples that output j is made of, oldest first: (m, channels, taps)
+        windows = sliding_window_view(extended, taps, axis=0)[self._phase::self.decimation]
+        picked = windows @ self._reversed_taps
+        self._history = extended[extended.shape[0] - (taps - 1):]
         self._phase = (self._phase - fine.shape[0]) % self.decimation
         if self.noise_std > 0:
             picked = picked + self._rng.normal(0.0, self.noise_std, picked.shape)

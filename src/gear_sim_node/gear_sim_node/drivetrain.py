@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from motor_node.induction_motor import MotorModel, MotorParameters
+from motor_node.induction_motor import MotorModel, MotorParameters, ShaftMeasurement, block_mean
 from motor_node.inverter import InverterParameters
 
 from .faults import Fault
@@ -72,6 +72,10 @@ class BlockOutput:
     def pinion_speed(self) -> np.ndarray:
         """[rad/s]"""
         return self.data[:, OUT_SPEED]
+
+    def shaft_measurement(self, pinion_base_radius: float) -> ShaftMeasurement:
+        """What the motor gets back: the block's mean pinion speed and mesh torque on the pinion shaft."""
+        return ShaftMeasurement(block_mean(self.pinion_speed), block_mean(self.mesh_force) * pinion_base_radius)
 
 
 ACCELERATION_CHANNELS = ("pinion_accel_x", "pinion_accel_y", "gear_accel_x", "gear_accel_y")
@@ -154,24 +158,21 @@ class CoupledDrivetrain(GearPair):
         return self._run(n, np.zeros(n))
 
 
-def driven_inertia(config: DrivetrainConfig) -> float:
-    """Inertia the motor shaft drives beyond its rotor, referred to the motor shaft [kg m^2]."""
-    ratio = config.pair.pinion.teeth / config.pair.gear.teeth
-    return config.dynamics.pinion_inertia + config.dynamics.gear_inertia * ratio ** 2
-
-
 def cosimulate(config: DrivetrainConfig, fault: Fault, steps: int, block_steps: int,
                load_torque: float | None = None, supply_frequency: float = 60.0) -> BlockOutput:
-    """The motor/gear exchange of the node graph, in one process (for tests and offline generation)."""
+    """The motor/gear exchange of the node graph, in one process (for tests and offline generation).
+
+    The gear answers each block with the mean pinion speed and mesh torque over it; the motor predicts the
+    next block from them.
+    """
     motor = MotorModel(config.dt, config.motor, config.inverter, supply_frequency,
-                       driven_inertia=driven_inertia(config))
+                       pinion_inertia=config.dynamics.pinion_inertia)
     gears = GearPair(config, fault, load_torque)
-    speed = 0.0
+    shaft = None
     blocks = []
     for start in range(0, steps, block_steps):
         n = min(block_steps, steps - start)
-        torque = motor.advance(n, speed)
-        block = gears.advance(torque)
-        speed = float(block.pinion_speed[-1])
+        block = gears.advance(motor.advance(n, shaft).torque)
+        shaft = block.shaft_measurement(config.pair.pinion.base_radius)
         blocks.append(block.data)
     return BlockOutput(np.concatenate(blocks))

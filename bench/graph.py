@@ -1,0 +1,54 @@
+"""Throughput of the node graph: motor_node and gear_sim_node as processes on Fast DDS, real_time_factor 0.
+
+Prints graph_real_time_factor: simulated seconds per wall second over 10 s of simulated time with the 20 kHz
+accelerometer stream (from its first block to the block that reaches 10 s), and where the wall time went,
+from the nodes' own accounts (model computation per node; the rest is messaging and the executors).
+"""
+import os
+import re
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+os.environ.setdefault("ROS_DOMAIN_ID", str(10 + os.getpid() % 200))
+os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+
+from helpers.graph import Collector, start_node, stop  # noqa: E402
+
+SECONDS = 10.0
+RATE = 20000
+
+
+def compute_seconds(log: str) -> float:
+    found = re.findall(r"model compute ([0-9.]+) s", log)
+    return float(found[-1]) if found else float("nan")
+
+
+def main():
+    collector = Collector()
+    motor = start_node("motor_node", real_time_factor=0.0)
+    gear = start_node("gear_sim_node")
+    try:
+        if not collector.wait_for(lambda c: c.accel, 60):
+            raise SystemExit("no accelerometer data within 60 s")
+        start_wall, start_index = time.monotonic(), collector.accel[0].next_sample_index
+        if not collector.wait_for(lambda c: c.accel_samples_after() >= SECONDS * RATE, 600):
+            raise SystemExit("the graph stalled")
+        wall = time.monotonic() - start_wall
+        simulated = (collector.accel_samples_after() - start_index) / RATE
+    finally:
+        (_, motor_log), (_, gear_log) = stop(motor), stop(gear)
+        collector.close()
+    print(f"graph_real_time_factor: {simulated / wall:.2f}")
+    print(f"graph_wall_seconds: {wall:.2f}")
+    # The nodes' totals include their start-up (first numba call, cached); the split is indicative.
+    print(f"graph_motor_model_seconds: {compute_seconds(motor_log):.2f}")
+    print(f"graph_gear_model_seconds: {compute_seconds(gear_log):.2f}")
+    resent = re.findall(r"([0-9]+) blocks resent", motor_log)
+    print(f"graph_blocks_resent: {resent[-1] if resent else 'unknown'}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,26 @@
+"""diagnostic_msgs/DiagnosticArray on /diagnostics, the way every node of the graph reports its state."""
+from __future__ import annotations
+
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from rclpy.node import Node
+
+OK, WARN, ERROR = DiagnosticStatus.OK, DiagnosticStatus.WARN, DiagnosticStatus.ERROR
+
+
+class DiagnosticsPublisher:
+    def __init__(self, node: Node, hardware_id: str):
+        self._node = node
+        self._hardware_id = hardware_id
+        self._publisher = node.create_publisher(DiagnosticArray, "/diagnostics", 10)
+
+    def publish(self, level: int, message: str, values: dict, stamp=None) -> None:
+        status = DiagnosticStatus(level=level, name=f"{self._node.get_name()}: {self._hardware_id}",
+                                  message=message, hardware_id=self._hardware_id,
+                                  values=[KeyValue(key=k, value=_text(v)) for k, v in values.items()])
+        array = DiagnosticArray(status=[status])
+        array.header.stamp = stamp if stamp is not None else self._node.get_clock().now().to_msg()
+        self._publisher.publish(array)
+
+
+def _text(value) -> str:
+    return f"{value:.6g}" if isinstance(value, float) else str(value)

@@ -1,0 +1,134 @@
+"""Test helpers: run the graph's executables as real processes and collect what they publish."""
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+import rclpy
+from ament_index_python.packages import get_package_prefix
+from diagnostic_msgs.msg import DiagnosticArray
+from rclpy.context import Context
+from rclpy.executors import SingleThreadedExecutor
+
+from drivetrain_bringup import topics
+from drivetrain_bringup.qos import STATE, STREAM
+from drivetrain_bringup.waveform import from_msg
+from drivetrain_interfaces.msg import FaultState, WaveformBlock
+
+HELPERS = Path(__file__).resolve().parent
+
+
+def executable(package: str) -> str:
+    return os.path.join(get_package_prefix(package), "lib", package, package)
+
+
+_domains = iter(range(int(os.environ.get("ROS_DOMAIN_ID", "0")) + 1, 10**6))
+
+
+def fresh_domain() -> int:
+    """A DDS domain of its own for one graph, so that graphs in one test run never see each other."""
+    return next(_domains) % 230 + 1
+
+
+def domain_env(domain: int | None) -> dict:
+    env = dict(os.environ)
+    if domain is not None:
+        env["ROS_DOMAIN_ID"] = str(domain)
+    return env
+
+
+def start_node(package: str, domain: int | None = None, params_file: str | None = None,
+               **params) -> subprocess.Popen:
+    args = [executable(package)]
+    if params or params_file:
+        args.append("--ros-args")
+    if params_file:
+        args += ["--params-file", params_file]
+    if params:
+        for name, value in params.items():
+            args += ["-p", f"{name}:={value}"]
+    return subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                            env=domain_env(domain))
+
+
+def stop(proc: subprocess.Popen, timeout: float = 15.0) -> tuple[int, str]:
+    if proc.poll() is None:
+        proc.send_signal(subprocess.signal.SIGINT)
+    try:
+        out, _ = proc.communicate(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        out, _ = proc.communicate()
+        return -999, out
+    return proc.returncode, out
+
+
+def set_parameters(node: str, domain: int | None = None, **params) -> dict:
+    """Set parameters from a third process (SetParametersAtomically); returns {"successful", "reason"}."""
+    run = subprocess.run([sys.executable, str(HELPERS / "set_parameters.py"), node]
+                         + [f"{k}:={v}" for k, v in params.items()], capture_output=True, text=True, timeout=60,
+                         env=domain_env(domain))
+    return json.loads(run.stdout.strip().splitlines()[-1])
+
+
+def get_parameters(node: str, names, domain: int | None = None) -> dict:
+    run = subprocess.run([sys.executable, str(HELPERS / "set_parameters.py"), "--get", node, *names],
+                         capture_output=True, text=True, timeout=60, env=domain_env(domain))
+    return json.loads(run.stdout.strip().splitlines()[-1])
+
+
+class Collector:
+    """A node in its own context, spinning in a thread, keeping everything the graph publishes."""
+
+    def __init__(self, domain: int | None = None):
+        self.context = Context()
+        rclpy.init(context=self.context, domain_id=domain)
+        self.node = rclpy.create_node("test_collector", context=self.context)
+        self.lock = threading.RLock()
+        self.accel, self.motor_speed, self.fault_states, self.diagnostics = [], [], [], []
+        self.node.create_subscription(WaveformBlock, topics.GEAR_ACCELERATION, self._keep(self.accel, True), STREAM)
+        self.node.create_subscription(WaveformBlock, topics.MOTOR_SPEED, self._keep(self.motor_speed, True), STREAM)
+        self.node.create_subscription(FaultState, topics.GEAR_FAULT_STATE, self._keep(self.fault_states), STATE)
+        self.node.create_subscription(DiagnosticArray, topics.DIAGNOSTICS, self._keep(self.diagnostics), 100)
+        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+        self._thread = threading.Thread(target=self._spin, daemon=True)
+        self._running = True
+        self._thread.start()
+
+    def _keep(self, store, waveform=False):
+        def callback(msg):
+            with self.lock:
+                store.append(from_msg(msg) if waveform else msg)
+        return callback
+
+    def _spin(self):
+        while self._running and self.context.ok():
+            self.executor.spin_once(timeout_sec=0.05)
+
+    def wait_for(self, predicate, timeout: float) -> bool:
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            with self.lock:
+                if predicate(self):
+                    return True
+            time.sleep(0.02)
+        return False
+
+    def publishers_of(self, topic: str) -> int:
+        return self.node.count_publishers(topic)
+
+    def accel_samples_after(self) -> int:
+        return self.accel[-1].next_sample_index if self.accel else 0
+
+    def close(self):
+        self._running = False
+        self._thread.join(timeout=5)
+        self.executor.remove_node(self.node)
+        self.node.destroy_node()
+        rclpy.shutdown(context=self.context)

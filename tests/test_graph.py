@@ -1,0 +1,177 @@
+"""Issue 5: motor_node and gear_sim_node as real processes on Fast DDS, with runtime fault parameters."""
+import math
+import time
+
+import numpy as np
+import pytest
+from diagnostic_msgs.msg import DiagnosticStatus
+
+from fault_detector_node.features import sideband_levels_db
+from fault_detector_node.spectrum import amplitude_spectrum
+from gear_sim_node.accelerometer import Accelerometer
+from gear_sim_node.drivetrain import CoupledDrivetrain, DrivetrainConfig
+from drivetrain_bringup import topics
+from helpers.graph import Collector, fresh_domain, set_parameters, start_node, stop
+
+RATE = 20000
+Z1 = 21
+
+
+def stream(blocks) -> np.ndarray:
+    """The blocks as one gap-free array of samples, checked by their first-sample indices."""
+    for a, b in zip(blocks, blocks[1:]):
+        assert b.first_sample_index == a.next_sample_index, "gap or overlap in the stream"
+    assert blocks[0].first_sample_index == 0
+    return np.concatenate([b.samples for b in blocks])
+
+
+def shaft_frequency(collector, t0, t1) -> float:
+    """Mean shaft rotation frequency over [t0, t1) from motor/speed, located by its sample indices."""
+    with collector.lock:
+        blocks = list(collector.motor_speed)
+    index = np.concatenate([b.first_sample_index + np.arange(b.samples.shape[0]) for b in blocks])
+    speed = np.concatenate([b.samples[:, 0] for b in blocks])
+    t = index / blocks[0].sample_rate
+    inside = (t >= t0) & (t < t1)
+    assert inside.sum() > 0.9 * (t1 - t0) * blocks[0].sample_rate, "speed samples missing in the window"
+    return float(speed[inside].mean() / (2 * math.pi))
+
+
+class Graph:
+    """motor_node + gear_sim_node on a DDS domain of their own, and a collector."""
+
+    def __init__(self, motor=None, gear=None):
+        self.domain = fresh_domain()
+        self.collector = Collector(self.domain)
+        self.gear = start_node("gear_sim_node", self.domain, **(gear or {}))
+        # The motor drives the run: start it once the collector hears the gear node, so no block is missed.
+        assert self.collector.wait_for(lambda c: c.publishers_of(topics.GEAR_ACCELERATION) > 0, 30)
+        self.motor = self.start_motor(**(motor or {}))
+
+    def start_motor(self, **params):
+        return start_node("motor_node", self.domain, real_time_factor=0.0, **params)
+
+    def set_gear_parameters(self, **params):
+        return set_parameters("/gear_sim_node", self.domain, **params)
+
+    def until_samples(self, n, timeout=90):
+        assert self.collector.wait_for(lambda c: c.accel_samples_after() >= n, timeout), (
+            f"stream stopped at {self.collector.accel_samples_after()} samples")
+
+    def close(self):
+        results = {name: stop(proc) for name, proc in (("motor", self.motor), ("gear", self.gear))}
+        self.collector.close()
+        return results
+
+
+@pytest.fixture(scope="class")
+def graph():
+    g = Graph()
+    yield g
+    for name, (code, out) in g.close().items():
+        assert code == 0, f"{name} did not exit cleanly on SIGINT:\n{out}"
+        assert "Traceback" not in out, out
+
+
+class TestOneRunningGraph:
+    """Two tests on one graph; it stops when they are done (it runs as fast as it can meanwhile)."""
+
+    def test_runtime_fault_change_changes_the_sidebands_from_the_reported_sample(self, graph):
+        runtime_fault_change(graph)
+
+    def test_impossible_parameters_are_refused_with_the_reason_and_publishing_goes_on(self, graph):
+        impossible_parameters(graph)
+
+
+def runtime_fault_change(graph):
+    graph.until_samples(5 * RATE)
+    result = graph.set_gear_parameters(fault_type="root_fracture", fault_stage=4)
+    assert result["successful"], result
+    c = graph.collector
+    assert c.wait_for(lambda c: any(f.fault_type == "root_fracture" for f in c.fault_states), 30)
+    change = next(f for f in c.fault_states if f.fault_type == "root_fracture")
+    assert change.stage == 4
+    k = change.first_sample_index
+    assert k >= 5 * RATE
+    assert any(b.first_sample_index == k for b in c.accel), "the change applies from a block's first sample"
+    graph.until_samples(k + 2 * RATE)
+    with c.lock:
+        y = stream(list(c.accel))[:, 1]
+    levels = []
+    for start in (k - RATE, k + RATE // 2):
+        fr = shaft_frequency(c, start / RATE, start / RATE + 1.0)
+        levels.append(sideband_levels_db(amplitude_spectrum(y[start:start + RATE], RATE), Z1 * fr, fr, range(1, 6)))
+    for order in levels[0]:
+        assert levels[1][order] > levels[0][order] + 20.0, (order, levels[0][order], levels[1][order])
+    # The broken tooth's first impact comes within one revolution after the reported sample, none before.
+    revolution = int(RATE / shaft_frequency(c, k / RATE - 1, k / RATE))
+    assert np.abs(y[k:k + revolution]).max() > 3 * np.abs(y[k - revolution:k]).max()
+
+
+def impossible_parameters(graph):
+    refused = graph.set_gear_parameters(fault_type="interior_fatigue", fault_stage=3)
+    assert not refused["successful"]
+    assert "interior_fatigue has stages 1, 2" in refused["reason"]
+    negative = graph.set_gear_parameters(load_torque=-5.0)
+    assert not negative["successful"] and "out of range" in negative["reason"].lower(), negative
+    unknown = graph.set_gear_parameters(fault_type="pitting", fault_stage=1)
+    assert not unknown["successful"] and "healthy, root_fracture, flank_fracture, interior_fatigue" in unknown["reason"]
+    before = graph.collector.accel_samples_after()
+    graph.until_samples(before + RATE)
+    assert graph.gear.poll() is None and graph.motor.poll() is None
+
+
+def run_once(seconds, **gear):
+    g = Graph(gear=gear)
+    try:
+        g.until_samples(int(seconds * RATE))
+        with g.collector.lock:
+            accel = stream(list(g.collector.accel))[:int(seconds * RATE)]
+            fr = shaft_frequency(g.collector, seconds - 1.0, seconds)
+    finally:
+        g.close()
+    return accel, fr
+
+
+def test_same_seed_gives_identical_streams_that_match_the_coupled_reference():
+    seconds = 4.5
+    first, fr = run_once(seconds, noise_std=0.5, random_seed=3)
+    second, _ = run_once(seconds, noise_std=0.5, random_seed=3)
+    np.testing.assert_array_equal(first, second)
+
+    config = DrivetrainConfig()
+    reference = CoupledDrivetrain(config).advance(int(seconds * config.integration_rate))
+    ref_accel = Accelerometer(config.integration_rate, RATE, 4).process(reference.accelerations)
+    ref_fr = reference.pinion_speed[-int(config.integration_rate):].mean() / (2 * math.pi)
+    assert fr == pytest.approx(ref_fr, rel=0.005)
+    last = slice(-RATE, None)
+    graph_spec = amplitude_spectrum(first[last, 1], RATE, window="hann")
+    ref_spec = amplitude_spectrum(ref_accel[last, 1], RATE, window="hann")
+    for h in (1, 2):
+        assert graph_spec.peak_frequency(h * Z1 * fr, 3) == ref_spec.peak_frequency(h * Z1 * ref_fr, 3)
+    assert first[last, 1].std() == pytest.approx(ref_accel[last, 1].std(), rel=0.05)
+
+
+def test_killing_the_motor_is_reported_and_a_restarted_motor_restarts_the_run():
+    g = Graph()
+    try:
+        g.until_samples(RATE)
+        g.motor.kill()
+        g.motor.wait()
+        lost = g.collector.wait_for(lambda c: any(s.level == DiagnosticStatus.ERROR and "silent" in s.message
+                                                  for d in c.diagnostics for s in d.status), 15)
+        assert lost, "no ERROR diagnostic after the motor died"
+        assert g.gear.poll() is None, "gear_sim_node died with its peer"
+        samples_before = g.collector.accel_samples_after()
+        time.sleep(1.0)
+        assert g.collector.accel_samples_after() == samples_before  # not advancing without torque
+        blocks_before = len(g.collector.accel)
+        g.motor = g.start_motor()
+        restarted = g.collector.wait_for(
+            lambda c: any(b.first_sample_index == 0 for b in c.accel[blocks_before:]) and
+            c.accel[-1].next_sample_index > RATE // 2, 60)
+        assert restarted, "the exchange did not restart from t = 0 with the new motor"
+    finally:
+        results = g.close()
+    code, out = results["gear"]
+    assert code == 0 and "restarting the gear pair from rest" in out and "silent" in out, out
