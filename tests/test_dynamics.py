@@ -10,7 +10,7 @@ from scipy.optimize import brentq
 from fault_detector_node.spectrum import amplitude_spectrum
 from gear_sim_node.accelerometer import Accelerometer
 from gear_sim_node.drivetrain import (RATED_MOTOR_TORQUE, CoupledDrivetrain, DrivetrainConfig, GearPair,
-                                      cosimulate, rated_load_torque)
+                                      Cosimulation, rated_load_torque)
 from gear_sim_node.faults import Fault
 from gear_sim_node.gear_dynamics import TH1, TH2
 from motor_node.induction_motor import MotorModel, MotorParameters, ShaftMeasurement
@@ -210,7 +210,7 @@ def test_accelerometer_filter_rejects_what_would_alias():
 def test_cosimulation_in_5ms_blocks_matches_the_coupled_reference():
     rate = CONFIG.integration_rate
     settle, record = int(3.5 * rate), int(1.0 * rate)
-    co = cosimulate(CONFIG, Fault(), settle + record, block_steps=500)
+    co = Cosimulation(CONFIG, block_steps=500).advance((settle + record) // 500)
     ref = CoupledDrivetrain(CONFIG).advance(settle + record)
     results = []
     for run in (co, ref):

@@ -17,7 +17,7 @@ from rclpy.executors import SingleThreadedExecutor
 
 from drivetrain_bringup import topics
 from drivetrain_bringup.qos import STATE, STREAM
-from drivetrain_bringup.waveform import from_msg
+from drivetrain_bringup.waveform import MalformedWaveform, from_msg
 from drivetrain_interfaces.msg import FaultState, WaveformBlock
 
 HELPERS = Path(__file__).resolve().parent
@@ -103,8 +103,12 @@ class Collector:
 
     def _keep(self, store, waveform=False):
         def callback(msg):
+            try:
+                item = from_msg(msg) if waveform else msg
+            except MalformedWaveform:
+                return  # tests that publish malformed blocks look at the detector's answer, not at these
             with self.lock:
-                store.append(from_msg(msg) if waveform else msg)
+                store.append(item)
         return callback
 
     def _spin(self):

@@ -1,19 +1,125 @@
-"""ROS 2 adapter of the gear fault diagnostics."""
+"""ROS 2 adapter of the gear fault diagnostics: windows of the accelerometer stream in, verdicts out."""
+from __future__ import annotations
+
+import json
+import math
+from collections import deque
+
+import numpy as np
 from rclpy.node import Node
 
+from drivetrain_bringup import topics
+from drivetrain_bringup.diagnostics import ERROR, OK, WARN, DiagnosticsPublisher
 from drivetrain_bringup.node_main import run_node
+from drivetrain_bringup.parameters import declare
+from drivetrain_bringup.qos import STREAM
+from drivetrain_bringup.waveform import MalformedWaveform, from_msg
+from drivetrain_interfaces.msg import FaultReport, WaveformBlock
 
-DESCRIPTION = """fault_detector_node: sideband and phase-space diagnostics of the accelerometer stream;
-publishes FaultReport on /detector/report and DiagnosticArray on /diagnostics.
+from .analysis import AnalysisSettings, Baseline
+from .classifier import DEFAULT_MODEL, FaultClassifier
+from .monitor import WindowMonitor
 
-Status: the node starts and registers on the graph; the diagnostics are not implemented yet (issue 6), so it
-publishes nothing."""
+DESCRIPTION = """fault_detector_node: sideband, time-synchronous-average and phase-portrait diagnostics of
+the gear accelerometer stream (gear/acceleration), with the shaft speed from motor/speed (estimated from the
+signal when there is none).
+
+Publishes drivetrain_interfaces/FaultReport on detector/report and diagnostic_msgs/DiagnosticArray on
+/diagnostics (OK healthy, WARN fault of undetermined type or stream trouble, ERROR fault).
+
+Parameters: window_duration [s], window_overlap [-], channel, pinion_teeth, baseline_windows (healthy
+windows that set the phase-portrait and NA4 baseline at the start), baseline_file (JSON, instead of
+learning), model_file (classifier JSON; default: the packaged calibration)."""
+
+SPEED_HISTORY = 30.0  # [s] of motor/speed kept to look up a window's shaft frequency
 
 
 class FaultDetectorNode(Node):
     def __init__(self):
         super().__init__("fault_detector_node")
-        self.get_logger().warning("diagnostics not implemented yet: this node publishes nothing")
+        window = declare(self, "window_duration", 1.0, "Analysis window [s]; about 1 s resolves sidebands "
+                         "29 Hz apart", low=0.2, high=10.0, read_only=True)
+        overlap = declare(self, "window_overlap", 0.5, "Overlap of consecutive windows [-]", low=0.0, high=0.9,
+                          read_only=True)
+        channel = declare(self, "channel", "pinion_accel_y", "Accelerometer channel to analyse", read_only=True)
+        teeth = declare(self, "pinion_teeth", 21, "Teeth of the monitored pinion", low=8, high=200,
+                        read_only=True)
+        baseline_windows = declare(self, "baseline_windows", 3, "Healthy windows that set the baseline at the "
+                                   "start (0: no baseline)", low=0, high=100, read_only=True)
+        baseline_file = declare(self, "baseline_file", "", "JSON baseline to use instead of learning one",
+                                read_only=True)
+        model_file = declare(self, "model_file", str(DEFAULT_MODEL), "Classifier model JSON", read_only=True)
+        baseline = Baseline.from_dict(json.load(open(baseline_file))) if baseline_file else None
+        self._monitor = WindowMonitor(window, overlap, channel, AnalysisSettings(pinion_teeth=teeth),
+                                      FaultClassifier.load(model_file), baseline, baseline_windows)
+        self._speed = deque()  # (time of first sample [s], rate, samples)
+        self._report_pub = self.create_publisher(FaultReport, topics.DETECTOR_REPORT, 10)
+        self._diagnostics = DiagnosticsPublisher(self, "gear_fault_detector")
+        self.create_subscription(WaveformBlock, topics.GEAR_ACCELERATION, self._on_accel, STREAM)
+        self.create_subscription(WaveformBlock, topics.MOTOR_SPEED, self._on_speed, STREAM)
+        self.get_logger().info(f"analysing {channel} in {window:g} s windows ({overlap:.0%} overlap)")
+
+    def _on_speed(self, msg: WaveformBlock) -> None:
+        try:
+            block = from_msg(msg, expected_channels=1)
+        except MalformedWaveform as error:
+            self._trouble(f"malformed speed block ignored: {error}")
+            return
+        self._speed.append((block.first_sample_index / block.sample_rate, block.sample_rate, block.samples[:, 0]))
+        while self._speed and self._speed[-1][0] - self._speed[0][0] > SPEED_HISTORY:
+            self._speed.popleft()
+
+    def shaft_frequency(self, t0: float, t1: float) -> float | None:
+        """Mean shaft frequency [Hz] over [t0, t1) from motor/speed, if it covers most of the window."""
+        values, covered = [], 0.0
+        for start, rate, samples in self._speed:
+            t = start + np.arange(samples.shape[0]) / rate
+            inside = (t >= t0) & (t < t1)
+            values.append(samples[inside])
+            covered += inside.sum() / rate
+        if covered < 0.8 * (t1 - t0):
+            return None
+        return float(np.concatenate(values).mean() / (2 * math.pi))
+
+    def _on_accel(self, msg: WaveformBlock) -> None:
+        try:
+            block = from_msg(msg)
+        except MalformedWaveform as error:
+            self._trouble(f"malformed accelerometer block ignored: {error}")
+            return
+        for event in self._monitor.add(block, self.shaft_frequency):
+            if event.problem:
+                self._trouble(event.problem)
+            if event.report is not None:
+                self._publish(event.report, event.window_start, event.window_samples, block.sample_rate)
+
+    def _publish(self, result, first_index: int, count: int, rate: float) -> None:
+        features, verdict = result
+        msg = FaultReport(window_first_sample_index=first_index, window_sample_count=count,
+                          verdict=verdict.verdict, fault_type=verdict.fault_type, stage=verdict.stage,
+                          confidence=verdict.confidence, shaft_frequency=features.shaft_frequency,
+                          mesh_frequency=features.mesh_frequency,
+                          sideband_orders=sorted(features.sideband_levels_db),
+                          sideband_levels_db=[features.sideband_levels_db[k]
+                                              for k in sorted(features.sideband_levels_db)],
+                          sideband_extent=features.sideband_extent, rms=features.rms, kurtosis=features.kurtosis,
+                          crest_factor=features.crest_factor, fm4=features.fm4, na4=features.na4,
+                          phase_area_ratio=features.phase_area_ratio, summary=verdict.summary)
+        msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(round(first_index / rate * 1e9), 1_000_000_000)
+        msg.header.frame_id = "gearbox"
+        self._report_pub.publish(msg)
+        level = {"healthy": OK, "fault": ERROR}.get(verdict.verdict, WARN)
+        self._diagnostics.publish(level, verdict.summary, {
+            "verdict": verdict.verdict, "fault_type": verdict.fault_type, "stage": verdict.stage,
+            "confidence": verdict.confidence, "shaft_frequency_hz": features.shaft_frequency,
+            "shaft_frequency_source": features.shaft_frequency_source, "max_sideband_db": features.max_sideband_db,
+            "sideband_extent": features.sideband_extent, "fm4": features.fm4, "na4": features.na4,
+            "phase_area_ratio": features.phase_area_ratio, "window_first_sample_index": first_index},
+            stamp=msg.header.stamp)
+
+    def _trouble(self, text: str) -> None:
+        self.get_logger().warning(text)
+        self._diagnostics.publish(WARN, text, {})
 
 
 def main(argv=None):

@@ -1,6 +1,7 @@
 """Amplitude spectra and spectral line levels of sampled signals (signals only: no simulator imports)."""
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -34,6 +35,11 @@ class AmplitudeSpectrum:
         return float(np.median(self.amplitudes[band]))
 
 
+@functools.lru_cache(maxsize=16)
+def _window(name: str, n: int) -> np.ndarray:
+    return get_window(name, n, fftbins=True)
+
+
 def amplitude_spectrum(samples: np.ndarray, sample_rate: float, window: str = "flattop") -> AmplitudeSpectrum:
     """One-sided amplitude spectrum of a window of samples, scaled so that a sinusoid reads its amplitude.
 
@@ -42,6 +48,6 @@ def amplitude_spectrum(samples: np.ndarray, sample_rate: float, window: str = "f
     """
     samples = np.asarray(samples, dtype=np.float64)
     n = samples.shape[0]
-    w = get_window(window, n, fftbins=True)
+    w = _window(window, n)
     spectrum = np.abs(np.fft.rfft((samples - samples.mean()) * w)) * 2.0 / w.sum()
     return AmplitudeSpectrum(np.fft.rfftfreq(n, 1.0 / sample_rate), spectrum)

@@ -3,8 +3,8 @@
 ``GearPair`` is the gear side of the co-simulation: it takes the motor's torque per integration step and
 gives accelerations, mesh force and shaft speed. ``CoupledDrivetrain`` integrates motor and gears together at
 the same fixed step (the yardstick for the co-simulation, and a fast generator of labelled signals).
-``cosimulate`` runs the exchange the two nodes perform, in one process: block n of the motor uses the last
-shaft speed of gear block n - 1.
+``Cosimulation`` runs the exchange the two nodes perform, in one process: block n of the motor starts from
+what the shaft did over gear block n - 1.
 
 Every model carries its state between calls: n steps then m steps equal n + m steps in one call.
 """
@@ -158,21 +158,26 @@ class CoupledDrivetrain(GearPair):
         return self._run(n, np.zeros(n))
 
 
-def cosimulate(config: DrivetrainConfig, fault: Fault, steps: int, block_steps: int,
-               load_torque: float | None = None, supply_frequency: float = 60.0) -> BlockOutput:
+class Cosimulation:
     """The motor/gear exchange of the node graph, in one process (for tests and offline generation).
 
-    The gear answers each block with the mean pinion speed and mesh torque over it; the motor predicts the
-    next block from them.
+    Block by block, as motor_node and gear_sim_node do it: the motor computes a torque block from what the
+    shaft did over the previous one; the gear pair advances on it and answers with the block's mean pinion
+    speed and mesh torque. Deterministic, and copyable (copy.deepcopy) to branch runs from one state.
     """
-    motor = MotorModel(config.dt, config.motor, config.inverter, supply_frequency,
-                       pinion_inertia=config.dynamics.pinion_inertia)
-    gears = GearPair(config, fault, load_torque)
-    shaft = None
-    blocks = []
-    for start in range(0, steps, block_steps):
-        n = min(block_steps, steps - start)
-        block = gears.advance(motor.advance(n, shaft).torque)
-        shaft = block.shaft_measurement(config.pair.pinion.base_radius)
-        blocks.append(block.data)
-    return BlockOutput(np.concatenate(blocks))
+
+    def __init__(self, config: DrivetrainConfig = DrivetrainConfig(), fault: Fault = Fault(),
+                 load_torque: float | None = None, supply_frequency: float = 60.0, block_steps: int = 500):
+        self.config, self.block_steps = config, block_steps
+        self.motor = MotorModel(config.dt, config.motor, config.inverter, supply_frequency,
+                                pinion_inertia=config.dynamics.pinion_inertia)
+        self.gears = GearPair(config, fault, load_torque)
+        self._shaft: ShaftMeasurement | None = None
+
+    def advance(self, blocks: int) -> BlockOutput:
+        out = []
+        for _ in range(blocks):
+            block = self.gears.advance(self.motor.advance(self.block_steps, self._shaft).torque)
+            self._shaft = block.shaft_measurement(self.config.pair.pinion.base_radius)
+            out.append(block.data)
+        return BlockOutput(np.concatenate(out))

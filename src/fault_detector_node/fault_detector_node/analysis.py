@@ -1,0 +1,264 @@
+"""Window analysis of one accelerometer channel: the features the classifier and the reports rest on.
+
+Signals only: the samples, their rate, the pinion's tooth count (known of the gearbox being monitored) and,
+when a speed signal exists, the shaft frequency. Nothing here knows the simulator.
+
+Definitions (condition-monitoring literature, e.g. Lebold et al., "Review of vibration analysis methods for
+gearbox diagnostics and prognostics", 2000):
+- time-synchronous average (TSA): the signal resampled to the pinion's angle and averaged over the window's
+  whole revolutions;
+- difference signal: TSA less the regular meshing components (shaft orders 1-2, the mesh harmonics and their
+  first-order sidebands); FM4 = its normalised fourth moment (3 for Gaussian noise, larger for a local fault);
+- residual signal: TSA less shaft orders 1-2 and the mesh harmonics; NA4 = its fourth moment over the square of
+  its variance in the healthy baseline (its own variance when there is no baseline);
+- phase portrait: displacement against velocity, both integrated from the acceleration in the frequency
+  domain above ``highpass`` (no drift); its "unstable region" measured as the area the trajectory occupies on
+  a grid in units of the healthy baseline's standard deviations, relative to the baseline's own area.
+"""
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, field
+
+import numpy as np
+from scipy.stats import kurtosis
+
+from .spectrum import AmplitudeSpectrum, amplitude_spectrum
+
+
+@dataclass(frozen=True)
+class AnalysisSettings:
+    pinion_teeth: int = 21
+    sideband_orders: int = 6  # k = 1 ... 6 on each side of f_m and of 2 f_m
+    floor_margin_db: float = 6.0  # a sideband "stands above the floor" this much above the local median
+    highpass: float = 100.0  # [Hz] lower edge of the integration to velocity and displacement
+    tsa_points: int = 1024  # TSA samples per revolution
+    phase_cell: float = 0.25  # [baseline standard deviations] grid cell of the phase-portrait area
+    shaft_range: tuple[float, float] = (8.0, 40.0)  # [Hz] search range of the shaft frequency estimate
+    carrier_frequency: float = 2500.0  # [Hz] of the inverter feeding the motor (for its f_c +- 3 f_1 lines)
+    pole_pairs: int = 2  # of the motor (f_1 is about pole_pairs x f_r)
+
+
+@dataclass(frozen=True)
+class Baseline:
+    """Healthy reference of one channel: learned from the first healthy windows, or loaded from a file."""
+
+    displacement_std: float
+    velocity_std: float
+    phase_area: float
+    residual_variance: float
+    windows: int
+
+    def to_dict(self) -> dict:
+        return asdict(self)
+
+    @classmethod
+    def from_dict(cls, data: dict) -> "Baseline":
+        return cls(**{k: float(data[k]) if k != "windows" else int(data[k]) for k in cls.__dataclass_fields__})
+
+
+@dataclass(frozen=True)
+class WindowFeatures:
+    shaft_frequency: float  # [Hz]
+    shaft_frequency_source: str  # "speed" or "signal"
+    mesh_frequency: float  # [Hz]
+    mesh_level: float  # amplitude of the f_m line [m/s^2]
+    second_mesh_level: float  # amplitude of the 2 f_m line [m/s^2]
+    sideband_levels_db: dict = field(default_factory=dict)  # k -> f_m + k f_r relative to the mesh line [dB]
+    second_sideband_levels_db: dict = field(default_factory=dict)  # same around 2 f_m [dB]
+    sideband_extent: int = 0  # highest k with both f_m +- k f_r above the local floor
+    sidebands_exceed_mesh: bool = False
+    inverter_lines: tuple = ()  # ((frequency, amplitude), ...) of f_c - 3 f_1 and f_c + 3 f_1
+    rms: float = 0.0  # [m/s^2]
+    kurtosis: float = 0.0
+    crest_factor: float = 0.0
+    fm4: float = 0.0
+    na4: float = 0.0
+    phase_area_ratio: float = float("nan")
+    # Shape of the once-per-revolution disturbance in the TSA below the mesh order: the share of the
+    # revolution where it exceeds half its peak, and the ratio of orders 15-20 to orders 1-7. A tooth that
+    # carries nothing over its whole engagement (TRF 4) gives a longer, smoother deficit than one that breaks
+    # off part-way (TIFF 2).
+    tsa_pulse_width: float = 0.0
+    tsa_order_ratio: float = 0.0
+
+    @property
+    def mean_sideband_db(self) -> float:
+        """Mean of the first three sidebands on both sides, relative to the mesh line [dB]."""
+        return float(np.mean([self.sideband_levels_db[k] for k in (-3, -2, -1, 1, 2, 3)]))
+
+    @property
+    def max_sideband_db(self) -> float:
+        return float(max(self.sideband_levels_db.values()))
+
+
+def integrate(acceleration: np.ndarray, sample_rate: float, highpass: float) -> tuple[np.ndarray, np.ndarray]:
+    """Velocity and displacement from acceleration, integrated in the frequency domain above ``highpass``."""
+    n = acceleration.shape[0]
+    spectrum = np.fft.rfft(acceleration - acceleration.mean())
+    omega = 2.0 * np.pi * np.fft.rfftfreq(n, 1.0 / sample_rate)
+    keep = omega >= 2.0 * np.pi * highpass
+    velocity = np.zeros_like(spectrum)
+    velocity[keep] = spectrum[keep] / (1j * omega[keep])
+    displacement = np.zeros_like(spectrum)
+    displacement[keep] = velocity[keep] / (1j * omega[keep])
+    return np.fft.irfft(velocity, n), np.fft.irfft(displacement, n)
+
+
+def estimate_shaft_frequency(spectrum: AmplitudeSpectrum, settings: AnalysisSettings) -> float:
+    """Shaft frequency from the signal: the f_r whose first three mesh harmonics z f_r, 2 z f_r, 3 z f_r
+    carry the most (log) amplitude, refined by the centroid around the strongest harmonic."""
+    z = settings.pinion_teeth
+    lo, hi = settings.shaft_range
+    nyquist = spectrum.frequencies[-1]
+    candidates = np.arange(lo, min(hi, nyquist / (3 * z)), spectrum.resolution / (3 * z))
+    logs = np.log(spectrum.amplitudes + 1e-30)
+    scores = sum(np.interp(h * z * candidates, spectrum.frequencies, logs) for h in (1, 2, 3))
+    fr = float(candidates[int(np.argmax(scores))])
+    best = max((1, 2, 3), key=lambda h: spectrum.line(h * z * fr, 2))
+    centre = int(round(best * z * fr / spectrum.resolution))
+    near = slice(max(centre - 3, 0), centre + 4)
+    weights = spectrum.amplitudes[near] ** 2
+    return float(np.dot(spectrum.frequencies[near], weights) / weights.sum() / (best * z))
+
+
+def time_synchronous_average(samples: np.ndarray, sample_rate: float, shaft_frequency: float,
+                             points: int) -> np.ndarray:
+    revolutions = int(samples.shape[0] / sample_rate * shaft_frequency)
+    if revolutions < 2:
+        raise ValueError("the window holds fewer than two shaft revolutions: make it longer")
+    t = np.arange(revolutions * points) / (points * shaft_frequency)
+    angle_samples = np.interp(t, np.arange(samples.shape[0]) / sample_rate, samples)
+    return angle_samples.reshape(revolutions, points).mean(axis=0)
+
+
+def _remove_orders(tsa: np.ndarray, orders: set[int]) -> np.ndarray:
+    spectrum = np.fft.rfft(tsa)
+    spectrum[0] = 0.0
+    spectrum[[o for o in orders if o < spectrum.shape[0]]] = 0.0
+    return np.fft.irfft(spectrum, tsa.shape[0])
+
+
+def tsa_signals(tsa: np.ndarray, teeth: int) -> tuple[np.ndarray, np.ndarray]:
+    """(difference, residual) signals of a TSA."""
+    mesh = set(range(teeth, tsa.shape[0] // 2, teeth))
+    shaft = {1, 2}
+    sidebands = {m + s for m in mesh for s in (-1, 1)}
+    return _remove_orders(tsa, shaft | mesh | sidebands), _remove_orders(tsa, shaft | mesh)
+
+
+def tsa_pulse_shape(tsa: np.ndarray, teeth: int) -> tuple[float, float]:
+    orders = np.fft.rfft(tsa)
+    below_mesh = np.where(np.arange(orders.shape[0]) < teeth - 2, orders, 0.0)
+    below_mesh[0] = 0.0
+    pulse = np.fft.irfft(below_mesh, tsa.shape[0])
+    width = float(np.mean(np.abs(pulse) > 0.5 * np.abs(pulse).max()))
+    magnitude = np.abs(orders)
+    return width, float(magnitude[15:teeth].sum() / magnitude[1:8].sum())
+
+
+def fourth_moment_ratio(signal: np.ndarray, variance: float | None = None) -> float:
+    centred = signal - signal.mean()
+    variance = float(np.mean(centred ** 2)) if variance is None else variance
+    return float(np.mean(centred ** 4) / variance ** 2)
+
+
+PHASE_GRID_HALF_WIDTH = 80.0  # [baseline standard deviations] extent of the occupancy grid on each side
+
+
+def phase_area(displacement: np.ndarray, velocity: np.ndarray, displacement_std: float, velocity_std: float,
+               cell: float) -> float:
+    """Area (in baseline-std units squared) of the grid cells the phase trajectory passes through.
+
+    The grid spans +-PHASE_GRID_HALF_WIDTH standard deviations; points beyond count in the border cells.
+    """
+    cells_per_side = int(2 * PHASE_GRID_HALF_WIDTH / cell)
+    ix = np.clip(np.floor(displacement / (displacement_std * cell) + cells_per_side / 2), 0, cells_per_side - 1)
+    iy = np.clip(np.floor(velocity / (velocity_std * cell) + cells_per_side / 2), 0, cells_per_side - 1)
+    occupied = np.bincount((ix * cells_per_side + iy).astype(np.int64), minlength=cells_per_side ** 2) > 0
+    return float(np.count_nonzero(occupied) * cell * cell)
+
+
+def _sideband_levels(spectrum: AmplitudeSpectrum, centre: float, fr: float, orders: int) -> dict[int, float]:
+    reference = spectrum.line(centre)
+    return {sign * k: 20.0 * np.log10(spectrum.line(centre + sign * k * fr) / reference)
+            for k in range(1, orders + 1) for sign in (-1, 1)}
+
+
+def _local_floor(spectrum: AmplitudeSpectrum, fm: float, fr: float, orders: int) -> float:
+    """Median amplitude between the lines around f_m (every f_m + k f_r line and its lobe excluded)."""
+    f = spectrum.frequencies
+    band = np.abs(f - fm) <= (orders + 1) * fr
+    distance_to_line = np.abs((f - fm) / fr - np.round((f - fm) / fr)) * fr
+    return float(np.median(spectrum.amplitudes[band & (distance_to_line > 5 * spectrum.resolution)]))
+
+
+def analyse_window(samples: np.ndarray, sample_rate: float, shaft_frequency: float | None = None,
+                   settings: AnalysisSettings = AnalysisSettings(),
+                   baseline: Baseline | None = None) -> tuple[WindowFeatures, dict]:
+    """Features of one window, and the intermediate signals (spectrum, TSA, phase portrait) for plots."""
+    samples = np.asarray(samples, dtype=np.float64)
+    if samples.ndim != 1 or samples.shape[0] < 16:
+        raise ValueError("a window is a 1-D array of at least 16 samples")
+    if not np.all(np.isfinite(samples)):
+        raise ValueError("the window holds non-finite samples")
+    spectrum = amplitude_spectrum(samples, sample_rate)
+    source = "speed"
+    if shaft_frequency is None or not np.isfinite(shaft_frequency) or shaft_frequency <= 0:
+        shaft_frequency, source = estimate_shaft_frequency(amplitude_spectrum(samples, sample_rate, "hann"),
+                                                           settings), "signal"
+    fr = float(shaft_frequency)
+    z, orders = settings.pinion_teeth, settings.sideband_orders
+    fm = z * fr
+    levels = _sideband_levels(spectrum, fm, fr, orders)
+    second = _sideband_levels(spectrum, 2 * fm, fr, orders) if 2 * fm + orders * fr < sample_rate / 2 else {}
+    floor = _local_floor(spectrum, fm, fr, orders) * 10 ** (settings.floor_margin_db / 20)
+    extent = 0
+    for k in range(1, orders + 1):
+        if min(spectrum.line(fm - k * fr), spectrum.line(fm + k * fr)) > floor:
+            extent = k
+        else:
+            break
+    f1 = settings.pole_pairs * fr
+    inverter = tuple((spectrum.peak_frequency(settings.carrier_frequency + s * 3 * f1, 8),
+                      spectrum.line(settings.carrier_frequency + s * 3 * f1, 8)) for s in (-1, 1)
+                     if settings.carrier_frequency + 3 * f1 < sample_rate / 2)
+    centred = samples - samples.mean()
+    rms = float(np.sqrt(np.mean(centred ** 2)))
+    tsa = time_synchronous_average(centred, sample_rate, fr, settings.tsa_points)
+    difference, residual = tsa_signals(tsa, z)
+    pulse_width, order_ratio = tsa_pulse_shape(tsa, z)
+    velocity, displacement = integrate(samples, sample_rate, settings.highpass)
+    ratio = float("nan")
+    if baseline is not None:
+        area = phase_area(displacement, velocity, baseline.displacement_std, baseline.velocity_std,
+                          settings.phase_cell)
+        ratio = area / baseline.phase_area
+    features = WindowFeatures(
+        shaft_frequency=fr, shaft_frequency_source=source, mesh_frequency=fm, mesh_level=spectrum.line(fm),
+        second_mesh_level=spectrum.line(2 * fm) if 2 * fm < sample_rate / 2 else float("nan"),
+        sideband_levels_db=levels, second_sideband_levels_db=second, sideband_extent=extent,
+        sidebands_exceed_mesh=max(spectrum.line(fm + k * fr) for k in levels) > spectrum.line(fm),
+        inverter_lines=inverter, rms=rms, kurtosis=float(kurtosis(centred, fisher=False)),
+        crest_factor=float(np.abs(centred).max() / rms), fm4=fourth_moment_ratio(difference),
+        na4=fourth_moment_ratio(residual, baseline.residual_variance if baseline else None),
+        phase_area_ratio=ratio, tsa_pulse_width=pulse_width, tsa_order_ratio=order_ratio)
+    signals = {"spectrum": spectrum, "tsa": tsa, "velocity": velocity, "displacement": displacement}
+    return features, signals
+
+
+def learn_baseline(windows: list[np.ndarray], sample_rate: float, shaft_frequencies: list[float | None],
+                   settings: AnalysisSettings = AnalysisSettings()) -> Baseline:
+    """Baseline from healthy windows: the phase portrait's scale and area, the residual's variance."""
+    if not windows:
+        raise ValueError("a baseline needs at least one healthy window")
+    velocities, displacements, residual_vars = [], [], []
+    for samples, fr in zip(windows, shaft_frequencies):
+        features, signals = analyse_window(samples, sample_rate, fr, settings)
+        velocities.append(signals["velocity"])
+        displacements.append(signals["displacement"])
+        residual_vars.append(float(np.var(tsa_signals(signals["tsa"], settings.pinion_teeth)[1])))
+    d_std = float(np.std(np.concatenate(displacements)))
+    v_std = float(np.std(np.concatenate(velocities)))
+    area = float(np.mean([phase_area(d, v, d_std, v_std, settings.phase_cell)
+                          for d, v in zip(displacements, velocities)]))
+    return Baseline(d_std, v_std, area, float(np.mean(residual_vars)), len(windows))

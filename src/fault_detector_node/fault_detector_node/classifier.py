@@ -1,0 +1,132 @@
+"""Fault classifier on window features: detection, then type and stage, or "type undetermined".
+
+Two steps, both fitted by ``fit`` on labelled feature vectors that the calibration script generates with
+the simulator (tools/calibrate_detector.py):
+1. Detection: the Mahalanobis distance of a window's features from the healthy class (its own mean and
+   covariance). A window is faulty when the distance exceeds the threshold, set at the healthy calibration
+   windows' 99.9th percentile times a margin.
+2. Diagnosis: linear discriminant analysis (one pooled covariance) over the fault classes; the type is the
+   one with the largest summed posterior. If that sum is below ``type_confidence`` the answer is "fault, type
+   undetermined": early stages look alike (the paper says so too) and a guess would not help anyone.
+
+All features are baseline-free, so a bag that starts faulty is diagnosed as well as a live run.
+"""
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from .analysis import WindowFeatures
+
+FEATURE_NAMES = ("mean_sideband_db", "max_sideband_db", "sideband_extent", "log_kurtosis", "log_crest_factor",
+                 "log_fm4", "mesh_to_second_mesh_db", "second_mesh_sideband_db", "tsa_pulse_width",
+                 "log_tsa_order_ratio")
+
+# Detection uses the spectral and statistical features only: the TSA shape features vary with the
+# operating point in healthy windows too (they raised held-out false alarms from 0 to 4 %), while they
+# help to tell fault types apart.
+DETECTION_FEATURES = 8
+
+DEFAULT_MODEL = Path(__file__).resolve().parent / "model" / "detector_model.json"
+
+
+def feature_vector(f: WindowFeatures) -> np.ndarray:
+    second = np.mean([v for k, v in f.second_sideband_levels_db.items() if abs(k) <= 3]) \
+        if f.second_sideband_levels_db else 0.0
+    return np.array([f.mean_sideband_db, f.max_sideband_db, f.sideband_extent, np.log10(f.kurtosis),
+                     np.log10(f.crest_factor), np.log10(f.fm4),
+                     20 * np.log10(f.mesh_level / f.second_mesh_level), second, f.tsa_pulse_width,
+                     np.log10(f.tsa_order_ratio)])
+
+
+@dataclass(frozen=True)
+class Verdict:
+    verdict: str  # "healthy", "fault", "fault_type_undetermined"
+    fault_type: str  # "" unless verdict == "fault"
+    stage: int  # 0 unless verdict == "fault"
+    confidence: float  # [0, 1]
+    healthy_distance: float  # Mahalanobis distance from the healthy class
+    summary: str
+
+
+class FaultClassifier:
+    def __init__(self, model: dict):
+        self.model = model
+        self.classes = model["classes"]
+        self.means = np.array(model["means"])
+        self.scale = np.array(model["scale"])
+        self.offset = np.array(model["offset"])
+        self.pooled_inverse = np.linalg.inv(np.array(model["pooled_covariance"]))
+        self.healthy_mean = np.array(model["healthy_mean"])
+        self.healthy_inverse = np.linalg.inv(np.array(model["healthy_covariance"]))
+        self.threshold = float(model["healthy_threshold"])
+        self.type_confidence = float(model["type_confidence"])
+        self.log_priors = np.log(np.array(model["priors"]))
+        # shaft frequencies the calibration covered, with a 10 % margin
+        self.shaft_frequency_range = tuple(model.get("shaft_frequency_range_hz", (0.0, float("inf"))))
+
+    @classmethod
+    def load(cls, path: str | Path = DEFAULT_MODEL) -> "FaultClassifier":
+        with open(path) as handle:
+            return cls(json.load(handle))
+
+    def _standardise(self, x: np.ndarray) -> np.ndarray:
+        return (x - self.offset) / self.scale
+
+    def healthy_distance(self, x: np.ndarray) -> float:
+        d = self._standardise(x)[:DETECTION_FEATURES] - self.healthy_mean
+        return float(np.sqrt(d @ self.healthy_inverse @ d))
+
+    def classify(self, features: WindowFeatures) -> Verdict:
+        x = feature_vector(features)
+        distance = self.healthy_distance(x)
+        if distance <= self.threshold:
+            return Verdict("healthy", "", 0, float(min(1.0, 1.0 - distance / (2 * self.threshold))), distance,
+                           f"features within the healthy range (distance {distance:.1f} <= {self.threshold:.1f})")
+        z = self._standardise(x)
+        scores = np.array([-0.5 * (z - m) @ self.pooled_inverse @ (z - m) for m in self.means]) + self.log_priors
+        posterior = np.exp(scores - scores.max())
+        posterior /= posterior.sum()
+        by_type: dict[str, float] = {}
+        for name, p in zip(self.classes, posterior):
+            kind = name.rsplit("_", 1)[0]
+            by_type[kind] = by_type.get(kind, 0.0) + p
+        kind, p_type = max(by_type.items(), key=lambda item: item[1])
+        detail = (f"distance {distance:.1f} from healthy; sidebands to +-{features.sideband_extent} f_r, "
+                  f"max {features.max_sideband_db:.1f} dB re mesh, FM4 {features.fm4:.1f}")
+        if p_type < self.type_confidence:
+            ranked = sorted(by_type.items(), key=lambda item: -item[1])[:2]
+            return Verdict("fault_type_undetermined", "", 0, float(p_type), distance,
+                           f"fault; type undetermined ({ranked[0][0]} {ranked[0][1]:.2f}, "
+                           f"{ranked[1][0]} {ranked[1][1]:.2f}); {detail}")
+        within = [(name, p) for name, p in zip(self.classes, posterior) if name.startswith(kind)]
+        name, _ = max(within, key=lambda item: item[1])
+        stage = int(name.rsplit("_", 1)[1])
+        return Verdict("fault", kind, stage, float(p_type), distance, f"{kind} stage {stage}; {detail}")
+
+
+def fit(vectors: np.ndarray, labels: list[str], type_confidence: float = 0.8, margin: float = 1.2) -> dict:
+    """The model from labelled feature vectors (labels "healthy" or "<type>_<stage>")."""
+    labels = np.array(labels)
+    offset = vectors.mean(axis=0)
+    scale = vectors.std(axis=0) + 1e-9
+    z = (vectors - offset) / scale
+    healthy = z[labels == "healthy"][:, :DETECTION_FEATURES]
+    healthy_mean = healthy.mean(axis=0)
+    healthy_cov = np.cov(healthy, rowvar=False) + 1e-6 * np.eye(DETECTION_FEATURES)
+    inverse = np.linalg.inv(healthy_cov)
+    distances = np.sqrt(np.einsum("ij,jk,ik->i", healthy - healthy_mean, inverse, healthy - healthy_mean))
+    classes = sorted(set(labels) - {"healthy"})
+    means = np.array([z[labels == c].mean(axis=0) for c in classes])
+    residuals = np.concatenate([z[labels == c] - m for c, m in zip(classes, means)])
+    pooled = np.cov(residuals, rowvar=False) + 1e-6 * np.eye(z.shape[1])
+    return {
+        "feature_names": list(FEATURE_NAMES), "classes": classes, "means": means.tolist(),
+        "offset": offset.tolist(), "scale": scale.tolist(), "pooled_covariance": pooled.tolist(),
+        "healthy_mean": healthy_mean.tolist(), "healthy_covariance": healthy_cov.tolist(),
+        "healthy_threshold": float(np.percentile(distances, 99.9) * margin),
+        "type_confidence": type_confidence, "priors": [1.0 / len(classes)] * len(classes),
+    }

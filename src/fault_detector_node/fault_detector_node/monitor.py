@@ -1,0 +1,98 @@
+"""Stream-to-window logic shared by the live node and the offline bag replay (no rclpy here).
+
+Collects validated blocks of one stream, notices gaps and rate changes, cuts overlapping windows, learns the
+baseline from the first windows, and classifies the rest.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable, Optional
+
+import numpy as np
+
+from .analysis import AnalysisSettings, Baseline, WindowFeatures, analyse_window, learn_baseline
+from .classifier import FaultClassifier, Verdict
+
+
+STEADY = 0.01  # relative change of the shaft frequency between windows below which the speed is steady
+
+
+@dataclass
+class MonitorEvent:
+    problem: str = ""  # what went wrong with the stream, if anything
+    report: Optional[tuple[WindowFeatures, Verdict]] = None
+    window_start: int = 0
+    window_samples: int = 0
+
+
+class WindowMonitor:
+    def __init__(self, window: float, overlap: float, channel: str, settings: AnalysisSettings,
+                 classifier: FaultClassifier, baseline: Baseline | None = None, baseline_windows: int = 3):
+        self.window, self.overlap, self.channel = window, overlap, channel
+        self.settings, self.classifier = settings, classifier
+        self.baseline, self.baseline_windows = baseline, baseline_windows
+        self._learning: list[tuple[np.ndarray, float | None]] = []
+        self._last_fr: float | None = None
+        self._reset(None)
+
+    def _reset(self, rate: float | None) -> None:
+        self.rate = rate
+        self._buffer = np.empty(0)
+        self._buffer_start = 0  # stream index of _buffer[0]
+        self._next_index = None
+
+    def add(self, block, shaft_frequency: Callable[[float, float], float | None]) -> list[MonitorEvent]:
+        """Feed one validated Waveform; returns what happened (problems and reports)."""
+        events = []
+        if self.channel not in block.channel_names:
+            return [MonitorEvent(problem=f"block has no channel {self.channel!r} (it has "
+                                         f"{', '.join(block.channel_names)})")]
+        if self.rate is not None and block.sample_rate != self.rate:
+            events.append(MonitorEvent(problem=f"sample rate changed from {self.rate:g} to {block.sample_rate:g} "
+                                               "Hz: analysis restarts"))
+            self._reset(block.sample_rate)
+        if self.rate is None:
+            self._reset(block.sample_rate)
+        if self._next_index is not None and block.first_sample_index != self._next_index:
+            lost = block.first_sample_index - self._next_index
+            what = f"gap of {lost} samples" if lost > 0 else f"stream went back by {-lost} samples"
+            events.append(MonitorEvent(problem=f"{what} before sample {block.first_sample_index}: the "
+                                               "window restarts"))
+            self._buffer = np.empty(0)
+        if self._buffer.size == 0:
+            self._buffer_start = block.first_sample_index
+        self._next_index = block.next_sample_index
+        column = block.samples[:, block.channel_names.index(self.channel)]
+        self._buffer = np.concatenate([self._buffer, column])
+        n = int(round(self.window * self.rate))
+        step = max(1, int(round(n * (1.0 - self.overlap))))
+        while self._buffer.size >= n:
+            samples = self._buffer[:n]
+            start = self._buffer_start
+            t0 = start / self.rate
+            fr = shaft_frequency(t0, t0 + self.window)
+            events.append(self._analyse(samples, start, n, fr))
+            self._buffer = self._buffer[step:]
+            self._buffer_start += step
+        return events
+
+    def _analyse(self, samples: np.ndarray, start: int, n: int, fr: float | None) -> MonitorEvent:
+        features, _ = analyse_window(samples, self.rate, fr, self.settings, self.baseline)
+        previous, self._last_fr = self._last_fr, features.shaft_frequency
+        low, high = self.classifier.shaft_frequency_range
+        steady = previous is not None and abs(features.shaft_frequency - previous) < STEADY * previous
+        if not steady or not low <= features.shaft_frequency <= high:
+            why = ("the speed is changing" if not steady else
+                   f"shaft frequency {features.shaft_frequency:.1f} Hz outside the calibrated "
+                   f"{low:.1f}-{high:.1f} Hz")
+            return MonitorEvent(report=(features, Verdict("no_data", "", 0, 0.0, float("nan"),
+                                                          f"no verdict: {why}")),
+                                window_start=start, window_samples=n)
+        verdict = self.classifier.classify(features)
+        if self.baseline is None and verdict.verdict == "healthy" and len(self._learning) < self.baseline_windows:
+            # the phase-portrait and NA4 baseline: the first steady windows that look healthy
+            self._learning.append((samples.copy(), fr))
+            if len(self._learning) == self.baseline_windows:
+                self.baseline = learn_baseline([s for s, _ in self._learning], self.rate,
+                                               [f for _, f in self._learning], self.settings)
+        return MonitorEvent(report=(features, verdict), window_start=start, window_samples=n)

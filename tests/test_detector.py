@@ -1,0 +1,159 @@
+"""Issue 6: the fault detector's analysis (signals only), its classifier, and the node on real DDS."""
+import functools
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+from diagnostic_msgs.msg import DiagnosticStatus
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tools"))
+from signatures import OUTPUT_RATE, OperatingPoint, label, record, windows  # noqa: E402
+
+from drivetrain_bringup import topics  # noqa: E402
+from drivetrain_bringup.waveform import Waveform, to_msg  # noqa: E402
+from drivetrain_interfaces.msg import FaultReport, WaveformBlock  # noqa: E402
+from fault_detector_node.analysis import analyse_window, learn_baseline  # noqa: E402
+from fault_detector_node.classifier import FaultClassifier  # noqa: E402
+from gear_sim_node.faults import Fault  # noqa: E402
+from helpers.graph import Collector, fresh_domain, set_parameters, start_node, stop  # noqa: E402
+
+FAULTS = [Fault(), Fault("root_fracture", 4), Fault("interior_fatigue", 2), Fault("flank_fracture", 4),
+          Fault("flank_fracture", 2)]
+
+
+@functools.lru_cache(maxsize=None)
+def rated_features():
+    """Per class: the features of every 1 s window at the paper's operating point (60 Hz, rated load)."""
+    recordings = record(OperatingPoint(60.0, 1.0), faults=FAULTS, seconds=2.0)
+    healthy = next(r for r in recordings if r.fault == Fault())
+    ws = list(windows(healthy))
+    baseline = learn_baseline([w for w, _ in ws], OUTPUT_RATE, [fr for _, fr in ws])
+    return {label(r.fault): [analyse_window(w, OUTPUT_RATE, fr, baseline=baseline)[0] for w, fr in windows(r)]
+            for r in recordings}
+
+
+def test_trf_sidebands_reach_fm_pm_5_fr():
+    f = rated_features()
+    for k in (-5, 5):
+        healthy = max(w.sideband_levels_db[k] for w in f["healthy"])
+        broken = min(w.sideband_levels_db[k] for w in f["root_fracture_4"])
+        assert broken > healthy + 20.0, (k, healthy, broken)
+        assert min(w.sideband_levels_db[k] for w in f["root_fracture_4"]) > -20.0
+
+
+def test_mesh_line_stays_visible_under_tff_and_is_exceeded_under_trf_and_tiff():
+    f = rated_features()
+    assert not any(w.sidebands_exceed_mesh for w in f["flank_fracture_4"])
+    assert all(w.sidebands_exceed_mesh for w in f["root_fracture_4"])
+    assert all(w.sidebands_exceed_mesh for w in f["interior_fatigue_2"])
+
+
+def test_phase_portrait_grows_with_a_complete_fracture_and_least_under_tff():
+    f = rated_features()
+    ratio = {name: np.median([w.phase_area_ratio for w in ws]) for name, ws in f.items()}
+    assert ratio["healthy"] == pytest.approx(1.0, abs=0.1)
+    assert ratio["root_fracture_4"] > 3 * ratio["flank_fracture_4"]
+    assert ratio["interior_fatigue_2"] > 3 * ratio["flank_fracture_4"]
+
+
+@pytest.mark.xfail(strict=True, reason="the paper orders TRF 4 above TIFF 2; in this model TIFF 2 (the tooth "
+                   "breaking off under load at d9) excites slightly more than TRF 4: see docs/detector_evaluation.md")
+def test_phase_portrait_orders_trf4_above_tiff2():
+    f = rated_features()
+    assert (np.median([w.phase_area_ratio for w in f["root_fracture_4"]])
+            > np.median([w.phase_area_ratio for w in f["interior_fatigue_2"]]))
+
+
+def test_classifier_verdicts_at_the_rated_point():
+    f = rated_features()
+    classifier = FaultClassifier.load()
+    verdicts = {name: [classifier.classify(w) for w in ws] for name, ws in f.items()}
+    assert all(v.verdict == "healthy" for v in verdicts["healthy"])
+    for name in ("root_fracture_4", "interior_fatigue_2"):
+        assert all(v.verdict in ("fault", "fault_type_undetermined") for v in verdicts[name]), name
+    for name, stage in (("flank_fracture_4", None), ("flank_fracture_2", 2)):
+        assert all(v.verdict == "fault" and v.fault_type == "flank_fracture" for v in verdicts[name]), name
+    assert all(v.stage == 2 for v in verdicts["flank_fracture_2"])
+
+
+def test_shaft_frequency_estimated_from_the_signal_when_there_is_no_speed():
+    f = rated_features()["healthy"][0]
+    recordings = record(OperatingPoint(50.0, 0.5), faults=[Fault()], seconds=1.0)
+    w, fr = next(windows(recordings[0]))
+    estimated, _ = analyse_window(w, OUTPUT_RATE, None)
+    assert estimated.shaft_frequency_source == "signal"
+    assert estimated.shaft_frequency == pytest.approx(fr, rel=0.002)
+    assert f.shaft_frequency_source == "speed"
+
+
+def block(samples, first, rate=OUTPUT_RATE, names=("pinion_accel_x", "pinion_accel_y")):
+    return to_msg(Waveform(np.asarray(samples, dtype=float), rate, first, names, ("m/s^2",) * len(names),
+                           int(first / rate * 1e9) if rate else 0))
+
+
+def test_malformed_input_gets_a_clear_diagnostic_and_the_node_survives():
+    domain = fresh_domain()
+    collector = Collector(domain)
+    pub = collector.node.create_publisher(WaveformBlock, topics.GEAR_ACCELERATION, 10)
+    detector = start_node("fault_detector_node", domain)
+    try:
+        assert collector.wait_for(lambda c: pub.get_subscription_count() > 0, 30)
+        got = lambda c: [s.message for d in c.diagnostics for s in d.status  # noqa: E731
+                         if s.level == DiagnosticStatus.WARN]
+        good = np.zeros((100, 2))
+        nan = good.copy()
+        nan[3, 1] = np.nan
+        bad = [block(nan, 0), block(good, 0, rate=0.0), block(good[:, :1], 0, names=("pinion_accel_x",))]
+        empty = block(good, 0)
+        empty.sample_count, empty.data = 0, []
+        wrong_count = block(good, 0)
+        wrong_count.sample_count = 99
+        # Discovery is asymmetric: repeat the first bad block until the detector has matched and answered.
+        deadline = time.monotonic() + 30
+        while not any("non-finite" in m for m in got(collector)) and time.monotonic() < deadline:
+            pub.publish(bad[0])
+            time.sleep(0.2)
+        for msg in bad[1:] + [empty, wrong_count, block(good, 0), block(good, 500), block(good, 600, rate=10000.0)]:
+            pub.publish(msg)
+            time.sleep(0.05)
+        expected = ["non-finite", "sample rate must be a positive", "no channel 'pinion_accel_y'",
+                    "empty", "expected sample_count x channels", "gap of 400 samples", "sample rate changed"]
+        found = collector.wait_for(lambda c: all(any(e in m for m in got(c)) for e in expected), 20)
+        alive = detector.poll() is None
+    finally:
+        code, out = stop(detector)
+        collector.close()
+    assert found, (got(collector), out)
+    assert alive and code == 0 and "Traceback" not in out, out
+
+
+def test_detector_report_follows_a_runtime_fault_change_with_three_nodes():
+    domain = fresh_domain()
+    collector = Collector(domain)
+    reports = []
+    collector.node.create_subscription(FaultReport, topics.DETECTOR_REPORT, reports.append, 100)
+    gear = start_node("gear_sim_node", domain)
+    detector = start_node("fault_detector_node", domain)
+    assert collector.wait_for(lambda c: c.publishers_of(topics.GEAR_ACCELERATION) > 0
+                              and c.publishers_of(topics.DETECTOR_REPORT) > 0, 30)
+    time.sleep(1.0)
+    motor = start_node("motor_node", domain, real_time_factor=0.0)
+    try:
+        assert collector.wait_for(lambda c: sum(r.verdict == "healthy" for r in reports) >= 2, 120), \
+            [(r.verdict, r.summary) for r in reports]
+        assert set_parameters("/gear_sim_node", domain, fault_type="flank_fracture", fault_stage=2)["successful"]
+        assert collector.wait_for(lambda c: any(f.fault_type == "flank_fracture" for f in c.fault_states), 30)
+        change = next(f for f in collector.fault_states if f.fault_type == "flank_fracture").first_sample_index
+        after = lambda: [r for r in reports if r.window_first_sample_index >= change]  # noqa: E731
+        assert collector.wait_for(lambda c: len(after()) >= 3, 120)
+        verdicts = [(r.verdict, r.fault_type, r.stage) for r in after()[:3]]
+        assert all(v == ("fault", "flank_fracture", 2) for v in verdicts), verdicts
+        before = [r for r in reports if r.window_first_sample_index + r.window_sample_count <= change]
+        assert before and all(r.verdict in ("healthy", "no_data") for r in before)
+    finally:
+        results = [stop(p) for p in (motor, gear, detector)]
+        collector.close()
+    for code, out in results:
+        assert code == 0 and "Traceback" not in out, out
