@@ -13,9 +13,9 @@ from pathlib import Path
 
 os.environ.setdefault("ROS_DOMAIN_ID", str(10 + os.getpid() % 200))
 os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tools"))
 
-from helpers.graph import Collector, start_node, stop  # noqa: E402
+from graph_runner import Collector, start_node, stop  # noqa: E402
 
 SECONDS = 10.0
 RATE = 20000

@@ -9,6 +9,7 @@ import pytest
 
 REPO = Path(__file__).resolve().parents[1]
 HELPERS = Path(__file__).resolve().parent / "helpers"
+sys.path.insert(0, str(REPO / "tools"))  # graph_runner, signatures: shared with the benches and scripts
 
 # Before anything imports rclpy: a domain of our own so that parallel runs (CI, a developer's demo) never
 # see each other, and localhost-only discovery.

@@ -1,23 +1,20 @@
 """Issue 6: the fault detector's analysis (signals only), its classifier, and the node on real DDS."""
 import functools
-import sys
 import time
-from pathlib import Path
 
 import numpy as np
 import pytest
 from diagnostic_msgs.msg import DiagnosticStatus
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tools"))
-from signatures import OUTPUT_RATE, OperatingPoint, label, record, windows  # noqa: E402
+from signatures import OUTPUT_RATE, OperatingPoint, label, record, windows
 
-from drivetrain_bringup import topics  # noqa: E402
-from drivetrain_bringup.waveform import Waveform, to_msg  # noqa: E402
-from drivetrain_interfaces.msg import FaultReport, WaveformBlock  # noqa: E402
-from fault_detector_node.analysis import analyse_window, learn_baseline  # noqa: E402
-from fault_detector_node.classifier import FaultClassifier  # noqa: E402
-from gear_sim_node.faults import Fault  # noqa: E402
-from helpers.graph import Collector, fresh_domain, set_parameters, start_node, stop  # noqa: E402
+from drivetrain_bringup import topics
+from drivetrain_bringup.waveform import Waveform, to_msg
+from drivetrain_interfaces.msg import FaultReport, WaveformBlock
+from fault_detector_node.analysis import analyse_window, learn_baseline
+from fault_detector_node.classifier import FaultClassifier
+from gear_sim_node.faults import Fault
+from graph_runner import Collector, fresh_domain, set_parameters, start_node, stop
 
 FAULTS = [Fault(), Fault("root_fracture", 4), Fault("interior_fatigue", 2), Fault("flank_fracture", 4),
           Fault("flank_fracture", 2)]

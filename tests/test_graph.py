@@ -11,7 +11,7 @@ from fault_detector_node.spectrum import amplitude_spectrum
 from gear_sim_node.accelerometer import Accelerometer
 from gear_sim_node.drivetrain import CoupledDrivetrain, DrivetrainConfig
 from drivetrain_bringup import topics
-from helpers.graph import Collector, fresh_domain, set_parameters, start_node, stop
+from graph_runner import Collector, fresh_domain, set_parameters, start_node, stop
 
 RATE = 20000
 Z1 = 21

@@ -83,6 +83,20 @@ def write_report(rows, seconds):
             else:
                 lines.append(f"| {cls} | {n} | {det:.1%} | {typ:.1%} | {stg:.1%} |")
         lines.append("")
+    overall = rates(rows)
+    early = ", ".join(f"{c} {overall[c][1]:.1%}" for c in ("root_fracture_1", "flank_fracture_1", "interior_fatigue_1"))
+    lines += ["## What this says", "",
+              f"- Stage 1 is detected in {early} of windows: with these features the first stages of all three "
+              "faults look healthy (the paper finds the early stages hard to tell apart too). The detector does "
+              "not guess.",
+              f"- Complete fractures: TRF 4 detected {overall['root_fracture_4'][1]:.1%}, typed "
+              f"{overall['root_fracture_4'][2]:.1%}; TIFF 2 detected {overall['interior_fatigue_2'][1]:.1%}, typed "
+              f"{overall['interior_fatigue_2'][2]:.1%}; TFF 4 detected {overall['flank_fracture_4'][1]:.1%}, typed "
+              f"{overall['flank_fracture_4'][2]:.1%}. In this model TRF 4 and TIFF 2 both lose contact in the "
+              "single-pair zone and their features overlap, so the detector answers 'fault, type undetermined' "
+              "for them rather than pick one. The paper's claim that TRF's sidebands extend further does not "
+              "separate them here (see the extents below).",
+              "- The healthy false-alarm rate and the stage 2-4 detection rates are in the tables above.", ""]
     clean = [r for r in rows if math.isinf(r[2])]
     lines += ["## The paper's qualitative findings, in these numbers (no noise)", ""]
     by_class = defaultdict(list)

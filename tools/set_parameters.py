@@ -1,4 +1,4 @@
-"""Test helper, a third process: set parameters of a running node through its parameter service.
+"""A third process: set (or get) parameters of a running node through its parameter service.
 
 Usage: set_parameters.py NODE name:=value [name:=value ...]   (values parsed as YAML: 4, 0.5, healthy)
 All parameters go in one SetParametersAtomically call. Prints one JSON line {"successful": ..., "reason": ...}.

@@ -1,4 +1,4 @@
-"""Test helpers: run the graph's executables as real processes and collect what they publish."""
+"""Run the graph's executables as real processes and collect what they publish (tests, bench, demo)."""
 from __future__ import annotations
 
 import json
@@ -20,7 +20,7 @@ from drivetrain_bringup.qos import STATE, STREAM
 from drivetrain_bringup.waveform import MalformedWaveform, from_msg
 from drivetrain_interfaces.msg import FaultState, WaveformBlock
 
-HELPERS = Path(__file__).resolve().parent
+TOOLS = Path(__file__).resolve().parent
 
 
 def executable(package: str) -> str:
@@ -70,14 +70,14 @@ def stop(proc: subprocess.Popen, timeout: float = 15.0) -> tuple[int, str]:
 
 def set_parameters(node: str, domain: int | None = None, **params) -> dict:
     """Set parameters from a third process (SetParametersAtomically); returns {"successful", "reason"}."""
-    run = subprocess.run([sys.executable, str(HELPERS / "set_parameters.py"), node]
+    run = subprocess.run([sys.executable, str(TOOLS / "set_parameters.py"), node]
                          + [f"{k}:={v}" for k, v in params.items()], capture_output=True, text=True, timeout=60,
                          env=domain_env(domain))
     return json.loads(run.stdout.strip().splitlines()[-1])
 
 
 def get_parameters(node: str, names, domain: int | None = None) -> dict:
-    run = subprocess.run([sys.executable, str(HELPERS / "set_parameters.py"), "--get", node, *names],
+    run = subprocess.run([sys.executable, str(TOOLS / "set_parameters.py"), "--get", node, *names],
                          capture_output=True, text=True, timeout=60, env=domain_env(domain))
     return json.loads(run.stdout.strip().splitlines()[-1])
 
