@@ -54,17 +54,7 @@ def start_process(*args: str, **kwargs) -> subprocess.Popen:
     return subprocess.Popen(list(args), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, **kwargs)
 
 
-def stop_process(proc: subprocess.Popen, timeout: float = 10.0) -> tuple[int, str]:
-    """SIGINT a child, as Ctrl-C would, and return its exit code and output."""
-    if proc.poll() is None:
-        proc.send_signal(subprocess.signal.SIGINT)
-    try:
-        out, _ = proc.communicate(timeout=timeout)
-    except subprocess.TimeoutExpired:
-        proc.kill()
-        out, _ = proc.communicate()
-        pytest.fail(f"process {proc.args} did not exit within {timeout} s of SIGINT:\n{out}")
-    return proc.returncode, out
+from graph_runner import stop as stop_process  # noqa: E402  (SIGINT, then the exit code and output)
 
 
 PYTHON = sys.executable
