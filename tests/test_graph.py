@@ -175,3 +175,26 @@ def test_killing_the_motor_is_reported_and_a_restarted_motor_restarts_the_run():
         results = g.close()
     code, out = results["gear"]
     assert code == 0 and "restarting the gear pair from rest" in out and "silent" in out, out
+
+
+def test_gear_refuses_an_output_rate_that_cannot_carry_the_inverter_lines():
+    domain = fresh_domain()
+    proc = start_node("gear_sim_node", domain, output_sample_rate=5000.0)
+    out, _ = proc.communicate(timeout=60)  # it must exit by itself
+    code = proc.returncode
+    assert code == 2
+    assert "refused to start" in out and "output_sample_rate out of range Min: 6700.0" in out, out
+    assert "Traceback" not in out
+    proc = start_node("gear_sim_node", domain, output_sample_rate=30000.0)  # in range, but no divisor
+    out, _ = proc.communicate(timeout=60)
+    assert proc.returncode != 0
+    assert "must divide the 100000 Hz integration rate and be at least 6700 Hz" in out, out
+    assert "allowed: 100000, 50000, 25000, 20000, 12500, 10000" in out, out
+    assert "Traceback" not in out
+    running = start_node("gear_sim_node", domain)
+    try:
+        refused = set_parameters("/gear_sim_node", domain, output_sample_rate=25000.0)
+    finally:
+        code, out = stop(running)
+    assert not refused["successful"] and "read-only" in refused["reason"], refused
+    assert code == 0, out

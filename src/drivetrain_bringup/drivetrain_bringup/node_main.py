@@ -12,6 +12,7 @@ import threading
 from typing import Callable
 
 import rclpy
+from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
@@ -40,6 +41,10 @@ def run_node(make_node: Callable[[], Node], description: str, argv: list[str] | 
             executor.spin_once(timeout_sec=0.1)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    except (InvalidParameterValueException, InvalidParameterTypeException) as error:
+        # a start-up parameter outside its range or of the wrong type: say which, no traceback
+        print(f"{parser.prog}: refused to start: {error}", file=sys.stderr, flush=True)
+        return 2
     finally:
         if node is not None:
             executor.remove_node(node)
