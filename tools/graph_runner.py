@@ -43,15 +43,16 @@ def domain_env(domain: int | None) -> dict:
 
 
 def start_node(package: str, domain: int | None = None, params_file: str | None = None,
-               **params) -> subprocess.Popen:
-    args = [executable(package)]
+               executable_name: str | None = None, **params) -> subprocess.Popen:
+    args = [os.path.join(get_package_prefix(package), "lib", package, executable_name or package)]
     if params or params_file:
         args.append("--ros-args")
     if params_file:
         args += ["--params-file", params_file]
     if params:
         for name, value in params.items():
-            args += ["-p", f"{name}:={value}"]
+            text = "[" + ", ".join(map(str, value)) + "]" if isinstance(value, (list, tuple)) else value
+            args += ["-p", f"{name}:={text}"]
     return subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                             env=domain_env(domain))
 

@@ -17,5 +17,6 @@ setup(
     maintainer_email="maintainers@drivetrain-twin.dev",
     description="Sideband and phase-space gear fault diagnostics on accelerometer streams.",
     license="Apache-2.0",
-    entry_points={"console_scripts": ["fault_detector_node = fault_detector_node.node:main"]},
+    entry_points={"console_scripts": ["fault_detector_node = fault_detector_node.node:main",
+                                      "replay_bag = fault_detector_node.replay:main"]},
 )

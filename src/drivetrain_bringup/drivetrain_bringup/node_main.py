@@ -37,7 +37,8 @@ def run_node(make_node: Callable[[], Node], description: str, argv: list[str] | 
     try:
         node = make_node()
         executor.add_node(node)
-        while not stop.is_set() and rclpy.ok():
+        # a node that has done its job sets ``finished`` (the recorder at its stop_time)
+        while not stop.is_set() and rclpy.ok() and not getattr(node, "finished", False):
             executor.spin_once(timeout_sec=0.1)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass

@@ -14,6 +14,31 @@ from .analysis import AnalysisSettings, Baseline, WindowFeatures, analyse_window
 from .classifier import FaultClassifier, Verdict
 
 
+class SpeedHistory:
+    """The last seconds of the motor's speed stream, to look up a window's mean shaft frequency."""
+
+    def __init__(self, keep: float = 30.0):
+        self.keep = keep
+        self._blocks = []  # (time of first sample [s], rate, samples [rad/s])
+
+    def add(self, block) -> None:
+        self._blocks.append((block.first_sample_index / block.sample_rate, block.sample_rate, block.samples[:, 0]))
+        while self._blocks and self._blocks[-1][0] - self._blocks[0][0] > self.keep:
+            self._blocks.pop(0)
+
+    def shaft_frequency(self, t0: float, t1: float) -> float | None:
+        """Mean shaft frequency [Hz] over [t0, t1), if the speed samples cover most of it."""
+        values, covered = [], 0.0
+        for start, rate, samples in self._blocks:
+            t = start + np.arange(samples.shape[0]) / rate
+            inside = (t >= t0) & (t < t1)
+            values.append(samples[inside])
+            covered += inside.sum() / rate
+        if covered < 0.8 * (t1 - t0):
+            return None
+        return float(np.concatenate(values).mean() / (2 * np.pi))
+
+
 STEADY = 0.01  # relative change of the shaft frequency between windows below which the speed is steady
 
 

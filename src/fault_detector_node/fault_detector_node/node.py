@@ -2,10 +2,7 @@
 from __future__ import annotations
 
 import json
-import math
-from collections import deque
 
-import numpy as np
 from rclpy.node import Node
 
 from drivetrain_bringup import topics
@@ -18,7 +15,7 @@ from drivetrain_interfaces.msg import FaultReport, WaveformBlock
 
 from .analysis import AnalysisSettings, Baseline
 from .classifier import DEFAULT_MODEL, FaultClassifier
-from .monitor import WindowMonitor
+from .monitor import SpeedHistory, WindowMonitor
 
 DESCRIPTION = """fault_detector_node: sideband, time-synchronous-average and phase-portrait diagnostics of
 the gear accelerometer stream (gear/acceleration), with the shaft speed from motor/speed (estimated from the
@@ -30,9 +27,6 @@ Publishes drivetrain_interfaces/FaultReport on detector/report and diagnostic_ms
 Parameters: window_duration [s], window_overlap [-], channel, pinion_teeth, baseline_windows (healthy
 windows that set the phase-portrait and NA4 baseline at the start), baseline_file (JSON, instead of
 learning), model_file (classifier JSON; default: the packaged calibration)."""
-
-SPEED_HISTORY = 30.0  # [s] of motor/speed kept to look up a window's shaft frequency
-
 
 class FaultDetectorNode(Node):
     def __init__(self):
@@ -52,7 +46,7 @@ class FaultDetectorNode(Node):
         baseline = Baseline.from_dict(json.load(open(baseline_file))) if baseline_file else None
         self._monitor = WindowMonitor(window, overlap, channel, AnalysisSettings(pinion_teeth=teeth),
                                       FaultClassifier.load(model_file), baseline, baseline_windows)
-        self._speed = deque()  # (time of first sample [s], rate, samples)
+        self._speed = SpeedHistory()
         self._report_pub = self.create_publisher(FaultReport, topics.DETECTOR_REPORT, 10)
         self._diagnostics = DiagnosticsPublisher(self, "gear_fault_detector")
         self.create_subscription(WaveformBlock, topics.GEAR_ACCELERATION, self._on_accel, STREAM)
@@ -61,25 +55,9 @@ class FaultDetectorNode(Node):
 
     def _on_speed(self, msg: WaveformBlock) -> None:
         try:
-            block = from_msg(msg, expected_channels=1)
+            self._speed.add(from_msg(msg, expected_channels=1))
         except MalformedWaveform as error:
             self._trouble(f"malformed speed block ignored: {error}")
-            return
-        self._speed.append((block.first_sample_index / block.sample_rate, block.sample_rate, block.samples[:, 0]))
-        while self._speed and self._speed[-1][0] - self._speed[0][0] > SPEED_HISTORY:
-            self._speed.popleft()
-
-    def shaft_frequency(self, t0: float, t1: float) -> float | None:
-        """Mean shaft frequency [Hz] over [t0, t1) from motor/speed, if it covers most of the window."""
-        values, covered = [], 0.0
-        for start, rate, samples in self._speed:
-            t = start + np.arange(samples.shape[0]) / rate
-            inside = (t >= t0) & (t < t1)
-            values.append(samples[inside])
-            covered += inside.sum() / rate
-        if covered < 0.8 * (t1 - t0):
-            return None
-        return float(np.concatenate(values).mean() / (2 * math.pi))
 
     def _on_accel(self, msg: WaveformBlock) -> None:
         try:
@@ -87,7 +65,7 @@ class FaultDetectorNode(Node):
         except MalformedWaveform as error:
             self._trouble(f"malformed accelerometer block ignored: {error}")
             return
-        for event in self._monitor.add(block, self.shaft_frequency):
+        for event in self._monitor.add(block, self._speed.shaft_frequency):
             if event.problem:
                 self._trouble(event.problem)
             if event.report is not None:

@@ -1,0 +1,133 @@
+"""replay_bag: run the detector over a recorded bag, offline, without DDS.
+
+The same WindowMonitor as the live node, fed with the bag's gear/acceleration and motor/speed in log-time
+order: deterministic, and as fast as the analysis goes. Writes the reports as JSON lines (--out) and prints a
+summary table with the bag's own ground truth (gear/fault_state). A damaged bag is read as far as it goes
+and its problems are printed; nothing raises a traceback at the user.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from dataclasses import dataclass
+
+from drivetrain_bringup.bag import BagError, BagReport, read_messages
+from drivetrain_bringup.waveform import MalformedWaveform, from_msg
+
+from .analysis import AnalysisSettings
+from .classifier import DEFAULT_MODEL, FaultClassifier
+from .monitor import SpeedHistory, WindowMonitor
+
+ACCEL = "/gear/acceleration"
+SPEED = "/motor/speed"
+TRUTH = "/gear/fault_state"
+
+
+@dataclass
+class ReplayResult:
+    reports: list  # dicts, one per window
+    truth: list  # (first_sample_index, fault label)
+    bag: BagReport
+
+
+def fault_label(fault_type: str, stage: int) -> str:
+    return "healthy" if fault_type in ("healthy", "") else f"{fault_type} {stage}"
+
+
+def replay(path: str, window: float = 1.0, overlap: float = 0.5, channel: str = "pinion_accel_y",
+           model: str = str(DEFAULT_MODEL), progress=None) -> ReplayResult:
+    bag = BagReport(str(path))
+    monitor = WindowMonitor(window, overlap, channel, AnalysisSettings(), FaultClassifier.load(model))
+    speed = SpeedHistory()
+    reports, truth = [], []
+    for n, item in enumerate(read_messages(path, bag)):
+        if progress is not None and n % 200 == 0:
+            progress(n, item.log_time_ns)
+        if item.topic == TRUTH:
+            truth.append((int(item.message.first_sample_index), fault_label(item.message.fault_type,
+                                                                              item.message.stage)))
+            continue
+        if item.topic not in (ACCEL, SPEED):
+            continue
+        try:
+            block = from_msg(item.message)
+        except MalformedWaveform as error:
+            bag.problems.append(f"malformed {item.topic} block at {item.log_time_ns} ns skipped: {error}")
+            continue
+        if item.topic == SPEED:
+            speed.add(block)
+            continue
+        for event in monitor.add(block, speed.shaft_frequency):
+            if event.problem:
+                bag.problems.append(event.problem)
+            if event.report is not None:
+                features, verdict = event.report
+                reports.append({
+                    "window_first_sample_index": event.window_start, "window_sample_count": event.window_samples,
+                    "time_s": event.window_start / block.sample_rate, "verdict": verdict.verdict,
+                    "fault_type": verdict.fault_type, "stage": verdict.stage, "confidence": verdict.confidence,
+                    "shaft_frequency_hz": features.shaft_frequency, "max_sideband_db": features.max_sideband_db,
+                    "sideband_extent": features.sideband_extent, "fm4": features.fm4,
+                    "kurtosis": features.kurtosis, "phase_area_ratio": features.phase_area_ratio,
+                    "summary": verdict.summary})
+    for topic in (ACCEL, TRUTH):
+        if topic not in bag.topics:
+            bag.problems.append(f"the bag has no {topic} (it has: {', '.join(sorted(bag.topics)) or 'nothing'})")
+    return ReplayResult(reports, truth, bag)
+
+
+def truth_at(index: int, truth: list) -> str:
+    current = "unknown"
+    for first, label in sorted(truth):
+        if first <= index:
+            current = label
+    return current
+
+
+def detected_label(report: dict) -> str:
+    return {"fault": f"{report['fault_type']} {report['stage']}", "healthy": "healthy",
+            "fault_type_undetermined": "fault, type undetermined",
+            "no_data": "no verdict (speed changing)"}.get(report["verdict"], report["verdict"])
+
+
+def print_summary(result: ReplayResult, out=sys.stdout) -> None:
+    print(f"{'t [s]':>6}  {'true fault':<20} {'detector':<30} {'max SB [dB]':>11} {'FM4':>7} {'phase':>6}", file=out)
+    for r in result.reports:
+        print(f"{r['time_s']:6.1f}  {truth_at(r['window_first_sample_index'], result.truth):<20} "
+              f"{detected_label(r):<30} {r['max_sideband_db']:11.1f} {r['fm4']:7.1f} {r['phase_area_ratio']:6.2f}",
+              file=out)
+    print(f"{len(result.reports)} windows from {result.bag.messages} messages of {result.bag.path}", file=out)
+    for problem in result.bag.problems:
+        print(f"problem: {problem}", file=out)
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("bag", help="bag directory (metadata.yaml + .mcap) or an .mcap file")
+    parser.add_argument("--out", help="write the reports as JSON lines to this file")
+    parser.add_argument("--window", type=float, default=1.0, help="analysis window [s]")
+    parser.add_argument("--overlap", type=float, default=0.5, help="window overlap [-]")
+    parser.add_argument("--channel", default="pinion_accel_y")
+    parser.add_argument("--model", default=str(DEFAULT_MODEL), help="classifier model JSON")
+    args = parser.parse_args(argv)
+
+    def progress(n, log_time_ns):
+        print(f"\r[replay] {n} messages, t = {log_time_ns / 1e9:.1f} s", end="", file=sys.stderr, flush=True)
+
+    try:
+        result = replay(args.bag, args.window, args.overlap, args.channel, args.model, progress)
+    except BagError as error:
+        print(f"\nreplay_bag: {error}", file=sys.stderr)
+        return 2
+    print(file=sys.stderr)
+    if args.out:
+        with open(args.out, "w") as handle:
+            for report in result.reports:
+                handle.write(json.dumps(report) + "\n")
+    print_summary(result)
+    return 0 if result.reports else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,171 @@
+"""Issue 7: committed bags replay through the detector, open in the usual readers, and damage is handled."""
+import shutil
+import subprocess
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from drivetrain_bringup import topics
+from drivetrain_bringup.bag import BagReport, BagWriter, read_messages
+from fault_detector_node.replay import replay
+from graph_runner import Collector, executable, fresh_domain, start_node, stop
+
+BAGS = sorted(p for p in (Path(__file__).resolve().parents[1] / "bags").iterdir() if p.is_dir())
+REPLAY = str(Path(executable("fault_detector_node")).with_name("replay_bag"))
+
+
+def test_the_committed_bags_are_the_issue_s_set_and_small():
+    names = {b.name for b in BAGS}
+    assert {"healthy", "root_fracture_4", "flank_fracture_2", "flank_fracture_4", "interior_fatigue_1",
+            "interior_fatigue_2"} <= names and any(n.startswith("runtime_change") for n in names)
+    for bag in BAGS:
+        assert sum(f.stat().st_size for f in bag.iterdir()) < 5 * 2**20, bag
+
+
+@pytest.mark.parametrize("bag", BAGS, ids=[b.name for b in BAGS])
+def test_replay_verdicts_agree_with_the_bag_s_ground_truth(bag):
+    result = replay(bag)
+    assert not result.bag.problems, result.bag.problems
+    assert result.truth, "every bag holds its ground truth"
+    judged = 0
+    for report in result.reports:
+        start, end = report["window_first_sample_index"], report["window_first_sample_index"] + \
+            report["window_sample_count"]
+        truths = {label for first, label in result.truth if first < end}
+        latest = max((f, label) for f, label in result.truth if f < end)
+        if report["verdict"] == "no_data" or latest[0] > start:
+            continue  # the speed is not steady yet, or the window straddles a fault change
+        truth = latest[1]
+        judged += 1
+        if truth == "healthy" or truth.endswith(" 1"):
+            # stage 1 is not detectable with these features (docs/detector_evaluation.md)
+            assert report["verdict"] == "healthy", (bag.name, report)
+        else:
+            assert report["verdict"] in ("fault", "fault_type_undetermined"), (bag.name, report)
+            if report["verdict"] == "fault":  # detected, and never the wrong type
+                assert report["fault_type"] == truth.split()[0], (bag.name, report)
+            if truth == "flank_fracture 2":
+                assert (report["fault_type"], report["stage"]) == ("flank_fracture", 2), report
+        assert truths
+    assert judged >= 4
+
+
+def test_accelerometer_stream_in_the_bags_has_no_gap():
+    for bag in BAGS:
+        firsts = [(m.message.first_sample_index, m.message.sample_count)
+                  for m in read_messages(bag, BagReport(str(bag))) if m.topic == "/gear/acceleration"]
+        assert all(a + n == b for (a, n), (b, _) in zip(firsts, firsts[1:])), bag
+
+
+def test_bags_open_with_mcap_and_rosbags_custom_types_included():
+    from mcap.reader import make_reader
+    from mcap_ros2.decoder import DecoderFactory
+    from rosbags.highlevel import AnyReader
+
+    bag = next(b for b in BAGS if b.name == "flank_fracture_2")
+    with open(next(bag.glob("*.mcap")), "rb") as handle:
+        reader = make_reader(handle, decoder_factories=[DecoderFactory()])
+        decoded = {}
+        for schema, channel, message, ros_msg in reader.iter_decoded_messages():
+            decoded.setdefault(channel.topic, ros_msg)
+    accel = decoded["/gear/acceleration"]
+    assert list(accel.channel_names) == ["pinion_accel_x", "pinion_accel_y", "gear_accel_x", "gear_accel_y"]
+    assert len(accel.data) == accel.sample_count * 4 and accel.sample_rate == 20000.0
+    assert decoded["/gear/fault_state"].fault_type == "flank_fracture"
+    with AnyReader([bag]) as reader:  # the types come from the bag itself
+        types = {c.topic: c.msgtype for c in reader.connections}
+        connection = next(c for c in reader.connections if c.topic == "/gear/fault_state")
+        state = reader.deserialize(next(reader.messages([connection]))[2], connection.msgtype)
+    assert types["/gear/acceleration"] == "drivetrain_interfaces/msg/WaveformBlock"
+    assert state.stage == 2
+    info = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+    assert info["version"] == 9 and info["storage_identifier"] == "mcap"
+    assert {t["topic_metadata"]["name"] for t in info["topics_with_message_count"]} >= {"/gear/acceleration"}
+
+
+def run_replay(path) -> tuple[int, str]:
+    run = subprocess.run([REPLAY, str(path)], capture_output=True, text=True, timeout=120)
+    return run.returncode, run.stdout + run.stderr
+
+
+def test_damaged_bags_give_a_clear_message_and_what_can_be_recovered(tmp_path):
+    source = next(b for b in BAGS if b.name == "healthy")
+    no_meta = tmp_path / "no_metadata"
+    shutil.copytree(source, no_meta)
+    (no_meta / "metadata.yaml").unlink()
+    code, out = run_replay(no_meta)
+    assert "no metadata.yaml" in out and "healthy" in out and "Traceback" not in out, out
+
+    corrupt = tmp_path / "corrupt_chunk"
+    shutil.copytree(source, corrupt)
+    mcap = next(corrupt.glob("*.mcap"))
+    data = bytearray(mcap.read_bytes())
+    middle = len(data) // 2
+    data[middle:middle + 4096] = bytes(4096)
+    mcap.write_bytes(bytes(data))
+    code, out = run_replay(corrupt)
+    assert "problem:" in out and "Traceback" not in out, out
+    assert "windows from" in out
+
+    empty = tmp_path / "only_clock"
+    writer = BagWriter(empty)
+    writer.close()
+    code, out = run_replay(empty)
+    assert "the bag has no /gear/acceleration" in out and "Traceback" not in out, out
+
+    code, out = run_replay(tmp_path / "missing")
+    assert code == 2 and "no such bag" in out and "Traceback" not in out, out
+
+
+def test_a_recorder_killed_mid_run_leaves_a_bag_that_replays_as_far_as_it_goes(tmp_path):
+    domain = fresh_domain()
+    collector = Collector(domain)
+    bag = tmp_path / "killed"
+    gear = start_node("gear_sim_node", domain)
+    recorder = start_node("drivetrain_bringup", domain, executable_name="recorder", bag=str(bag),
+                          topics=[topics.GEAR_ACCELERATION, topics.MOTOR_SPEED, topics.GEAR_FAULT_STATE])
+    motor = None
+    try:
+        assert collector.wait_for(lambda c: c.node.count_subscribers(topics.GEAR_ACCELERATION) >= 2, 30)
+        motor = start_node("motor_node", domain, real_time_factor=0.0)
+        assert collector.wait_for(lambda c: c.accel_samples_after() >= 7 * 20000, 90)
+        recorder.kill()
+        recorder.wait()
+    finally:
+        for proc in (motor, gear):
+            if proc is not None:
+                stop(proc)
+        collector.close()
+    assert not (bag / "metadata.yaml").exists()
+    code, out = run_replay(bag)
+    assert "no metadata.yaml" in out and "Traceback" not in out, out
+    assert "healthy" in out  # windows were recovered and judged
+
+
+def test_recording_a_60_s_run_loses_nothing(tmp_path):
+    domain = fresh_domain()
+    bag = tmp_path / "sixty"
+    gear = start_node("gear_sim_node", domain)
+    recorder = start_node("drivetrain_bringup", domain, executable_name="recorder", bag=str(bag),
+                          topics=[topics.GEAR_ACCELERATION, topics.GEAR_FAULT_STATE], stop_time=60.0)
+    collector = Collector(domain)
+    motor = None
+    try:
+        assert collector.wait_for(lambda c: c.node.count_subscribers(topics.GEAR_ACCELERATION) >= 2, 30)
+        time.sleep(1.0)
+        motor = start_node("motor_node", domain, real_time_factor=0.0)
+        recorder.wait(timeout=240)
+    finally:
+        for proc in (motor, gear, recorder):
+            if proc is not None:
+                stop(proc)
+        collector.close()
+    blocks = [(m.message.first_sample_index, m.message.sample_count)
+              for m in read_messages(bag, BagReport(str(bag))) if m.topic == "/gear/acceleration"]
+    assert blocks[0][0] == 0
+    assert all(a + n == b for (a, n), (b, _) in zip(blocks, blocks[1:]))
+    assert blocks[-1][0] + blocks[-1][1] == 60 * 20000
+    assert np.isclose(sum(n for _, n in blocks), 1.2e6)

@@ -1,0 +1,75 @@
+"""Record the committed bags in bags/ with the project's own nodes and recorder.
+
+Each bag: the three nodes and the recorder on a DDS domain of their own, the motor as fast as the exchange
+allows, the span 3.0-6.5 s of simulated time (after the start-up transient) of the accelerometers, the motor
+speed, the ground truth, the detector's live reports and /clock. One more bag changes the fault at runtime.
+
+Usage: python tools/record_bags.py [--out bags]
+"""
+import argparse
+import shutil
+import sys
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from graph_runner import Collector, fresh_domain, set_parameters, start_node, stop  # noqa: E402
+
+from drivetrain_bringup import topics  # noqa: E402
+
+TOPICS = [topics.GEAR_ACCELERATION, topics.GEAR_FAULT_STATE, topics.MOTOR_SPEED, topics.DETECTOR_REPORT,
+          topics.CLOCK]
+BAGS = {  # name: (fault at start, runtime change (at simulated s, fault), stop time)
+    "healthy": (("healthy", 0), None, 6.5),
+    "root_fracture_4": (("root_fracture", 4), None, 6.5),
+    "flank_fracture_2": (("flank_fracture", 2), None, 6.5),
+    "flank_fracture_4": (("flank_fracture", 4), None, 6.5),
+    "interior_fatigue_1": (("interior_fatigue", 1), None, 6.5),
+    "interior_fatigue_2": (("interior_fatigue", 2), None, 6.5),
+    "runtime_change_healthy_to_flank_fracture_2": (("healthy", 0), (5.0, ("flank_fracture", 2)), 8.5),
+}
+
+
+def record(name: str, out: Path) -> None:
+    (fault_type, stage), change, stop_time = BAGS[name]
+    path = out / name
+    if path.exists():
+        shutil.rmtree(path)
+    domain = fresh_domain()
+    collector = Collector(domain)
+    gear = start_node("gear_sim_node", domain, fault_type=fault_type, fault_stage=stage)
+    detector = start_node("fault_detector_node", domain)
+    recorder = start_node("drivetrain_bringup", domain, executable_name="recorder", bag=str(path),
+                          topics=TOPICS, start_time=3.0, stop_time=stop_time)
+    try:
+        collector.wait_for(lambda c: c.publishers_of(topics.GEAR_ACCELERATION) and
+                           c.publishers_of(topics.DETECTOR_REPORT) and
+                           c.node.count_subscribers(topics.GEAR_ACCELERATION) >= 3, 60)
+        # paced at first, so that the recorder has discovered the motor before the recorded span begins
+        motor = start_node("motor_node", domain, real_time_factor=0.5)
+        collector.wait_for(lambda c: c.node.count_subscribers(topics.MOTOR_SPEED) >= 3, 30)
+        time.sleep(2.0)
+        set_parameters("/motor_node", domain, real_time_factor=0.0)
+        if change is not None:
+            at, (new_type, new_stage) = change
+            collector.wait_for(lambda c: c.accel_samples_after() >= at * 20000, 120)
+            print(f"[bags] {name}: {set_parameters('/gear_sim_node', domain, fault_type=new_type, fault_stage=new_stage)}")
+        recorder.wait(timeout=300)
+        print(f"[bags] {name}: {recorder.communicate()[0].strip().splitlines()[-1]}")
+    finally:
+        for proc in (motor, gear, detector, recorder):
+            stop(proc)
+        collector.close()
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--out", type=Path, default=Path(__file__).resolve().parents[1] / "bags")
+    parser.add_argument("names", nargs="*", default=list(BAGS))
+    args = parser.parse_args()
+    for name in args.names:
+        record(name, args.out)
+
+
+if __name__ == "__main__":
+    main()
