@@ -169,3 +169,28 @@ def test_recording_a_60_s_run_loses_nothing(tmp_path):
     assert all(a + n == b for (a, n), (b, _) in zip(blocks, blocks[1:]))
     assert blocks[-1][0] + blocks[-1][1] == 60 * 20000
     assert np.isclose(sum(n for _, n in blocks), 1.2e6)
+
+
+def test_player_publishes_a_bag_back_into_a_live_detector():
+    domain = fresh_domain()
+    collector = Collector(domain)
+    reports = []
+    from drivetrain_interfaces.msg import FaultReport
+    collector.node.create_subscription(FaultReport, topics.DETECTOR_REPORT, reports.append, 100)
+    detector = start_node("fault_detector_node", domain)
+    bag = next(b for b in BAGS if b.name == "flank_fracture_2")
+    player = None
+    try:
+        assert collector.wait_for(lambda c: c.publishers_of(topics.DETECTOR_REPORT) > 0, 30)
+        time.sleep(1.0)
+        player = start_node("drivetrain_bringup", domain, executable_name="player", bag=str(bag), rate=4.0)
+        assert player.wait(timeout=60) == 0
+        assert collector.wait_for(lambda c: sum(r.verdict == "fault" for r in reports) >= 3, 30), \
+            [(r.verdict, r.summary) for r in reports]
+    finally:
+        code, out = stop(detector)
+        player_out = stop(player)[1] if player is not None else ""
+        collector.close()
+    assert all((r.fault_type, r.stage) == ("flank_fracture", 2) for r in reports if r.verdict == "fault"), reports
+    assert reports[0].window_first_sample_index == 3 * 20000  # the bag's own timeline
+    assert "played 2107 messages" in player_out and "Traceback" not in out + player_out

@@ -20,5 +20,6 @@ setup(
     maintainer_email="maintainers@drivetrain-twin.dev",
     description="Shared ROS adapters of drivetrain-twin, the launch file and the bag tools.",
     license="Apache-2.0",
-    entry_points={"console_scripts": ["recorder = drivetrain_bringup.recorder:main"]},
+    entry_points={"console_scripts": ["recorder = drivetrain_bringup.recorder:main",
+                                      "player = drivetrain_bringup.player:main"]},
 )

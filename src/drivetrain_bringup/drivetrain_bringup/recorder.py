@@ -41,7 +41,7 @@ GRAPH_TOPICS = {
 }
 
 
-def _python_type(msgtype: str):
+def python_type(msgtype: str):
     package, _, name = msgtype.split("/")
     module = __import__(f"{package}.msg", fromlist=[name])
     return getattr(module, name)
@@ -67,7 +67,7 @@ class Recorder(Node):
         self.create_subscription(Clock, topics.CLOCK, self._on_clock, 100)
         for topic in wanted:
             msgtype, qos = GRAPH_TOPICS[topic]
-            self.create_subscription(_python_type(msgtype), topic, self._recorder_for(topic, msgtype), qos,
+            self.create_subscription(python_type(msgtype), topic, self._recorder_for(topic, msgtype), qos,
                                      raw=True)
         self.finished = False
         self.get_logger().info(f"recording {len(wanted)} topics to {path}")
@@ -82,7 +82,7 @@ class Recorder(Node):
 
     def _recorder_for(self, topic: str, msgtype: str):
         latched = GRAPH_TOPICS[topic][1] is STATE  # ground truth: kept whatever start_time says
-        pytype = _python_type(msgtype)
+        pytype = python_type(msgtype)
 
         def record(cdr: bytes) -> None:
             msg = deserialize_message(cdr, pytype)
