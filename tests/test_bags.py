@@ -194,3 +194,20 @@ def test_player_publishes_a_bag_back_into_a_live_detector():
     assert all((r.fault_type, r.stage) == ("flank_fracture", 2) for r in reports if r.verdict == "fault"), reports
     assert reports[0].window_first_sample_index == 3 * 20000  # the bag's own timeline
     assert "played 2107 messages" in player_out and "Traceback" not in out + player_out
+
+
+def test_zstd_chunk_compression_keeps_the_bag_readable(tmp_path):
+    from mcap.reader import make_reader
+
+    source = next(b for b in BAGS if b.name == "healthy")
+    messages = [m for m in read_messages(source, BagReport(str(source)))][:300]
+    writer = BagWriter(tmp_path / "zstd", compression="zstd")
+    for m in messages:
+        writer.write(m.topic, m.msgtype, m.log_time_ns, writer.typestore.serialize_cdr(m.message, m.msgtype))
+    writer.close()
+    with open(next((tmp_path / "zstd").glob("*.mcap")), "rb") as handle:
+        reader = make_reader(handle)
+        compressions = {c.compression for c in reader.get_summary().chunk_indexes}
+    assert compressions == {"zstd"}
+    again = list(read_messages(tmp_path / "zstd", report := BagReport("zstd")))
+    assert len(again) == 300 and not report.problems

@@ -1,11 +1,13 @@
 """`make demo`: the drivetrain graph end to end, saying what it does while it runs.
 
-Starts gear_sim_node, fault_detector_node and motor_node (as fast as the exchange allows) on a DDS domain of
-their own, lets the drivetrain start up and settle, changes the pinion's fault at runtime through the
-parameter service (healthy -> tooth flank fracture stage 2 -> tooth root fracture stage 3), then stops.
-Prints the detector's reports next to the ground truth and writes the paper-style plots (Figs. 16-19: time
-signal, spectrum, zoom around f_m with the sidebands marked, phase portrait) to out/.
+Starts gear_sim_node, fault_detector_node, the recorder and motor_node (as fast as the exchange allows) on a
+DDS domain of their own, lets the drivetrain start up and settle, changes the pinion's fault at runtime
+through the parameter service (healthy -> tooth flank fracture stage 2 -> tooth root fracture stage 3), and
+stops after 20 s of simulated time. Then replays the recorded bag (out/demo_bag, rosbag2 MCAP) through the
+detector offline, prints its verdicts next to the bag's ground truth, and writes the paper-style plots
+(Figs. 16-19: time signal, spectrum, zoom around f_m with the sidebands marked, phase portrait) to out/.
 """
+import shutil
 import sys
 import time
 from pathlib import Path
@@ -20,12 +22,16 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from graph_runner import Collector, fresh_domain, set_parameters, start_node, stop  # noqa: E402
 
 from drivetrain_bringup import topics  # noqa: E402
-from drivetrain_interfaces.msg import FaultReport  # noqa: E402
+from drivetrain_bringup.bag import BagReport, read_messages  # noqa: E402
 from fault_detector_node.analysis import analyse_window  # noqa: E402
+from fault_detector_node.replay import print_summary, replay  # noqa: E402
 
 OUT = Path(__file__).resolve().parents[1] / "out"
 RATE = 20000
-PHASES = [(6.0, None), (6.0, ("flank_fracture", 2)), (6.0, ("root_fracture", 3))]  # (simulated s, fault)
+PHASES = [(7.0, None), (6.0, ("flank_fracture", 2)), (7.0, ("root_fracture", 3))]  # (simulated s, fault)
+BAG = OUT / "demo_bag"
+RECORDED = [topics.GEAR_ACCELERATION, topics.GEAR_FAULT_STATE, topics.MOTOR_SPEED, topics.DETECTOR_REPORT,
+            topics.CLOCK]
 
 
 def say(text: str) -> None:
@@ -35,15 +41,20 @@ def say(text: str) -> None:
 def main() -> int:
     domain = fresh_domain()
     collector = Collector(domain)
-    reports = []
-    collector.node.create_subscription(FaultReport, topics.DETECTOR_REPORT, reports.append, 100)
-    say(f"starting gear_sim_node and fault_detector_node (DDS domain {domain}, Fast DDS, localhost)")
+    OUT.mkdir(exist_ok=True)
+    if BAG.exists():
+        shutil.rmtree(BAG)
+    total = sum(seconds for seconds, _ in PHASES)
+    say(f"starting gear_sim_node, fault_detector_node and the recorder (DDS domain {domain}, Fast DDS, localhost)")
     gear = start_node("gear_sim_node", domain)
     detector = start_node("fault_detector_node", domain)
-    collector.wait_for(lambda c: c.publishers_of(topics.GEAR_ACCELERATION) and c.publishers_of(topics.DETECTOR_REPORT),
-                       60)
-    say("starting motor_node: the inverter ramps the supply to 60 Hz at 30 Hz/s, the load ramps to rated")
-    motor = start_node("motor_node", domain, real_time_factor=0.0)
+    recorder = start_node("drivetrain_bringup", domain, executable_name="recorder", bag=str(BAG),
+                          topics=RECORDED, stop_time=total)
+    collector.wait_for(lambda c: c.publishers_of(topics.DETECTOR_REPORT) and
+                       c.node.count_subscribers(topics.GEAR_ACCELERATION) >= 3, 60)
+    say("starting motor_node, paced to the wall clock: the inverter ramps the supply to 60 Hz at 30 Hz/s, "
+        "the load ramps to rated")
+    motor = start_node("motor_node", domain, real_time_factor=1.0)
     started = time.monotonic()
     try:
         sim_end = 0.0
@@ -56,53 +67,36 @@ def main() -> int:
             collector.wait_for(lambda c: c.accel_samples_after() >= sim_end * RATE, 180)
             say(f"simulated {collector.accel_samples_after() / RATE:.1f} s "
                 f"({time.monotonic() - started:.1f} s wall)")
-        collector.wait_for(lambda c: reports and reports[-1].window_first_sample_index > (sim_end - 2.5) * RATE, 30)
+        recorder.wait(timeout=60)
     finally:
-        for proc in (motor, gear, detector):
+        for proc in (motor, gear, detector, recorder):
             stop(proc)
         collector.close()
-    say("stopped the three nodes")
-    print_table(reports, collector.fault_states)
-    plot(collector, reports)
+    say(f"stopped the nodes; the recorder closed {BAG}")
+    say("replaying the bag through the detector, offline (the same analysis as the live node)")
+    result = replay(BAG)
+    print()
+    print_summary(result)
+    print()
+    plot(result)
     return 0
 
 
-def truth_at(index, fault_states):
-    current = "healthy"
-    for state in sorted(fault_states, key=lambda s: s.first_sample_index):
-        if state.first_sample_index <= index:
-            current = state.fault_type if state.fault_type == "healthy" else f"{state.fault_type} {state.stage}"
-    return current
-
-
-def print_table(reports, fault_states):
-    print()
-    print(f"{'t [s]':>6}  {'true fault':<18} {'detector':<34} {'f_r [Hz]':>8} {'max SB [dB]':>11} "
-          f"{'FM4':>7} {'kurt':>6} {'phase':>6}")
-    for r in reports:
-        verdict = {"fault": f"{r.fault_type} {r.stage}", "healthy": "healthy",
-                   "fault_type_undetermined": "fault, type undetermined",
-                   "no_data": "no verdict (speed changing)"}.get(r.verdict, r.verdict)
-        print(f"{r.window_first_sample_index / RATE:6.1f}  {truth_at(r.window_first_sample_index, fault_states):<18} "
-              f"{verdict:<34} {r.shaft_frequency:8.2f} {max(r.sideband_levels_db):11.1f} {r.fm4:7.1f} "
-              f"{r.kurtosis:6.1f} {r.phase_area_ratio:6.2f}")
-    print()
-
-
-def plot(collector, reports):
-    with collector.lock:
-        blocks = list(collector.accel)
-    y = np.concatenate([b.samples[:, 1] for b in blocks])
+def plot(result):
+    report = BagReport(str(BAG))
+    blocks = [m.message for m in read_messages(BAG, report) if m.topic == "/gear/acceleration"]
+    y = np.concatenate([np.asarray(b.data).reshape(b.sample_count, -1)[:, 1] for b in blocks])
     first = blocks[0].first_sample_index
-    OUT.mkdir(exist_ok=True)
-    ends = np.cumsum([s for s, _ in PHASES])
-    fig, axes = plt.subplots(4, 3, figsize=(15, 13))
-    for column, (end, (_, fault)) in enumerate(zip(ends, PHASES)):
-        start = int((end - 1.0) * RATE) - first
+    reports = result.reports
+    # one column per fault the bag went through: its last whole second before the next change
+    changes = sorted(result.truth) + [(first + y.shape[0], None)]
+    phases = [(label, end) for (_, label), (end, _) in zip(changes, changes[1:])]
+    fig, axes = plt.subplots(4, len(phases), figsize=(5 * len(phases), 13), squeeze=False)
+    for column, (name, end_index) in enumerate(phases):
+        start = end_index - RATE - first
         window = y[start:start + RATE]
-        report = min(reports, key=lambda r: abs(r.window_first_sample_index - (start + first)))
-        features, signals = analyse_window(window, RATE, report.shaft_frequency)
-        name = "healthy" if fault is None else f"{fault[0]} stage {fault[1]}"
+        nearest = min(reports, key=lambda r: abs(r["window_first_sample_index"] - (start + first)))
+        features, signals = analyse_window(window, RATE, nearest["shaft_frequency_hz"])
         t = np.arange(window.shape[0]) / RATE
         axes[0, column].plot(t[:4000], window[:4000], lw=0.6)
         axes[0, column].set(title=f"{name}: pinion y acceleration", xlabel="t [s]", ylabel="m/s^2")
