@@ -131,7 +131,9 @@ def test_a_recorder_killed_mid_run_leaves_a_bag_that_replays_as_far_as_it_goes(t
     try:
         assert collector.wait_for(lambda c: c.node.count_subscribers(topics.GEAR_ACCELERATION) >= 2, 30)
         motor = start_node("motor_node", domain, real_time_factor=0.0)
-        assert collector.wait_for(lambda c: c.accel_samples_after() >= 7 * 20000, 90)
+        # kill it once it has written a few 1 MiB chunks (rosbags flushes the .mcap chunk by chunk)
+        written = lambda c: sum(f.stat().st_size for f in bag.glob("*.mcap")) > 3 * 2**20  # noqa: E731
+        assert collector.wait_for(written, 120)
         recorder.kill()
         recorder.wait()
     finally:
@@ -154,7 +156,8 @@ def test_recording_a_60_s_run_loses_nothing(tmp_path):
     collector = Collector(domain)
     motor = None
     try:
-        assert collector.wait_for(lambda c: c.node.count_subscribers(topics.GEAR_ACCELERATION) >= 2, 30)
+        # the recorder has the gear node's latched ground truth: it has discovered the gear node
+        assert collector.wait_for(lambda c: c.recorded(topics.GEAR_FAULT_STATE) >= 1, 60)
         time.sleep(1.0)
         motor = start_node("motor_node", domain, real_time_factor=0.0)
         recorder.wait(timeout=240)

@@ -49,7 +49,13 @@ class Graph:
         self.motor = self.start_motor(**(motor or {}))
 
     def start_motor(self, **params):
-        return start_node("motor_node", self.domain, real_time_factor=0.0, **params)
+        """The motor, paced slowly until the collector hears its speed stream, then as fast as it can (the
+        exchange is lock-step, so the pace changes nothing in the streams)."""
+        motor = start_node("motor_node", self.domain, real_time_factor=0.2, **params)
+        assert self.collector.wait_for(lambda c: c.publishers_of(topics.MOTOR_SPEED) > 0, 30)
+        assert self.collector.wait_for(lambda c: len(c.motor_speed) > 0, 30)
+        assert set_parameters("/motor_node", self.domain, real_time_factor=0.0)["successful"]
+        return motor
 
     def set_gear_parameters(self, **params):
         return set_parameters("/gear_sim_node", self.domain, **params)

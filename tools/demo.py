@@ -51,7 +51,7 @@ def main() -> int:
     recorder = start_node("drivetrain_bringup", domain, executable_name="recorder", bag=str(BAG),
                           topics=RECORDED, stop_time=total)
     collector.wait_for(lambda c: c.publishers_of(topics.DETECTOR_REPORT) and
-                       c.node.count_subscribers(topics.GEAR_ACCELERATION) >= 3, 60)
+                       c.recorded(topics.GEAR_FAULT_STATE) >= 1, 60)
     say("starting motor_node, paced to the wall clock: the inverter ramps the supply to 60 Hz at 30 Hz/s, "
         "the load ramps to rated")
     motor = start_node("motor_node", domain, real_time_factor=1.0)

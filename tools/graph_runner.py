@@ -125,6 +125,13 @@ class Collector:
             time.sleep(0.02)
         return False
 
+    def recorded(self, topic: str) -> int:
+        """Messages of ``topic`` the recorder says it has written (from its /diagnostics)."""
+        key = f"messages {topic if topic.startswith('/') else '/' + topic}"
+        counts = [int(v.value) for d in self.diagnostics for s in d.status if s.hardware_id == "bag_recorder"
+                  for v in s.values if v.key == key]
+        return max(counts, default=0)
+
     def publishers_of(self, topic: str) -> int:
         return self.node.count_publishers(topic)
 

@@ -42,9 +42,8 @@ def record(name: str, out: Path) -> None:
     recorder = start_node("drivetrain_bringup", domain, executable_name="recorder", bag=str(path),
                           topics=TOPICS, start_time=3.0, stop_time=stop_time)
     try:
-        collector.wait_for(lambda c: c.publishers_of(topics.GEAR_ACCELERATION) and
-                           c.publishers_of(topics.DETECTOR_REPORT) and
-                           c.node.count_subscribers(topics.GEAR_ACCELERATION) >= 3, 60)
+        collector.wait_for(lambda c: c.publishers_of(topics.DETECTOR_REPORT) and
+                           c.recorded(topics.GEAR_FAULT_STATE) >= 1, 60)
         # paced at first, so that the recorder has discovered the motor before the recorded span begins
         motor = start_node("motor_node", domain, real_time_factor=0.5)
         collector.wait_for(lambda c: c.node.count_subscribers(topics.MOTOR_SPEED) >= 3, 30)

@@ -23,6 +23,7 @@ DESCRIPTION = """player: publish a rosbag2 bag (recorded by the recorder) back i
 Parameters: bag (directory or .mcap), rate (1.0 as recorded, >1 faster, 0 as fast as possible)."""
 
 BURST = 200  # messages per tick at most
+WAIT_FOR_SUBSCRIBERS = 10.0  # [s] at most before playing to nobody
 
 
 class Player(Node):
@@ -48,14 +49,24 @@ class Player(Node):
         self._clock_pub = None if topics.CLOCK in report.topics else self.create_publisher(ClockMsg, topics.CLOCK, 10)
         self._next = 0
         self._t0 = self._messages[0].log_time_ns
-        self._wall0 = time.monotonic() + 0.5  # let subscribers match first
+        self._wall0 = None  # set once subscribers have matched (or after WAIT_FOR_SUBSCRIBERS)
+        self._created = time.monotonic()
+        self._matched_at = None
         self.finished = False
         self.create_timer(0.002, self._tick, clock=Clock(clock_type=ClockType.STEADY_TIME))
         self.get_logger().info(f"playing {len(self._messages)} messages of {path} at rate {self._rate:g}")
 
     def _tick(self) -> None:
         now = time.monotonic()
-        if now < self._wall0:
+        if self._wall0 is None:
+            # A volatile subscriber loses what is published before it matched: wait for one, then a little
+            # more (discovery is asymmetric), but not forever.
+            matched = any(p.get_subscription_count() > 0 for t, p in self._outputs.items() if t != topics.CLOCK)
+            if matched and self._matched_at is None:
+                self._matched_at = now
+            if (self._matched_at is not None and now - self._matched_at > 1.0) or \
+                    now - self._created > WAIT_FOR_SUBSCRIBERS:
+                self._wall0 = now
             return
         sent = 0
         while self._next < len(self._messages) and sent < BURST:

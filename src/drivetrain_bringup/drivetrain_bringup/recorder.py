@@ -7,12 +7,14 @@ from __future__ import annotations
 
 import time
 
+from rclpy.clock import Clock as RosClock, ClockType
 from rclpy.node import Node
 from rclpy.serialization import deserialize_message
 from rosgraph_msgs.msg import Clock
 
 from . import topics
 from .bag import BagWriter
+from .diagnostics import OK, DiagnosticsPublisher
 from .node_main import run_node
 from .parameters import declare
 from .qos import EXCHANGE, STATE, STREAM
@@ -70,7 +72,13 @@ class Recorder(Node):
             self.create_subscription(python_type(msgtype), topic, self._recorder_for(topic, msgtype), qos,
                                      raw=True)
         self.finished = False
+        self._diagnostics = DiagnosticsPublisher(self, "bag_recorder")
+        self.create_timer(1.0, self._report, clock=RosClock(clock_type=ClockType.STEADY_TIME))
         self.get_logger().info(f"recording {len(wanted)} topics to {path}")
+
+    def _report(self) -> None:
+        counts = {f"messages {topic}": n for topic, n in sorted(self._writer.counts.items())}
+        self._diagnostics.publish(OK, f"recording to {self._writer.path}", counts)
 
     def _on_clock(self, msg: Clock) -> None:
         self._sim_ns = msg.clock.sec * 1_000_000_000 + msg.clock.nanosec
