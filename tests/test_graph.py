@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from diagnostic_msgs.msg import DiagnosticStatus
 
-from fault_detector_node.features import sideband_levels_db
+from fault_detector_node.analysis import sideband_levels_db
 from fault_detector_node.spectrum import amplitude_spectrum
 from gear_sim_node.accelerometer import Accelerometer
 from gear_sim_node.drivetrain import CoupledDrivetrain, DrivetrainConfig
@@ -106,7 +106,7 @@ def runtime_fault_change(graph):
     levels = []
     for start in (k - RATE, k + RATE // 2):
         fr = shaft_frequency(c, start / RATE, start / RATE + 1.0)
-        levels.append(sideband_levels_db(amplitude_spectrum(y[start:start + RATE], RATE), Z1 * fr, fr, range(1, 6)))
+        levels.append(sideband_levels_db(amplitude_spectrum(y[start:start + RATE], RATE), Z1 * fr, fr, 5))
     for order in levels[0]:
         assert levels[1][order] > levels[0][order] + 20.0, (order, levels[0][order], levels[1][order])
     # The broken tooth's first impact comes within one revolution after the reported sample, none before.

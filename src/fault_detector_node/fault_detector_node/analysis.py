@@ -178,7 +178,8 @@ def phase_area(displacement: np.ndarray, velocity: np.ndarray, displacement_std:
     return float(np.count_nonzero(occupied) * cell * cell)
 
 
-def _sideband_levels(spectrum: AmplitudeSpectrum, centre: float, fr: float, orders: int) -> dict[int, float]:
+def sideband_levels_db(spectrum: AmplitudeSpectrum, centre: float, fr: float, orders: int) -> dict[int, float]:
+    """Levels of the lines centre + k f_r (k = +-1 ... +-orders) relative to the line at centre [dB]."""
     reference = spectrum.line(centre)
     return {sign * k: 20.0 * np.log10(spectrum.line(centre + sign * k * fr) / reference)
             for k in range(1, orders + 1) for sign in (-1, 1)}
@@ -209,8 +210,8 @@ def analyse_window(samples: np.ndarray, sample_rate: float, shaft_frequency: flo
     fr = float(shaft_frequency)
     z, orders = settings.pinion_teeth, settings.sideband_orders
     fm = z * fr
-    levels = _sideband_levels(spectrum, fm, fr, orders)
-    second = _sideband_levels(spectrum, 2 * fm, fr, orders) if 2 * fm + orders * fr < sample_rate / 2 else {}
+    levels = sideband_levels_db(spectrum, fm, fr, orders)
+    second = sideband_levels_db(spectrum, 2 * fm, fr, orders) if 2 * fm + orders * fr < sample_rate / 2 else {}
     floor = _local_floor(spectrum, fm, fr, orders) * 10 ** (settings.floor_margin_db / 20)
     extent = 0
     for k in range(1, orders + 1):
