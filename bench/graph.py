@@ -6,7 +6,6 @@ from the nodes' own accounts (model computation per node; the rest is messaging 
 """
 import os
 import re
-import subprocess
 import sys
 import time
 from pathlib import Path

@@ -54,7 +54,7 @@ def start_process(*args: str, **kwargs) -> subprocess.Popen:
     return subprocess.Popen(list(args), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, **kwargs)
 
 
-from graph_runner import stop as stop_process  # noqa: E402  (SIGINT, then the exit code and output)
+from graph_runner import stop as stop_process  # noqa: E402,F401  (re-exported: SIGINT, then exit code and output)
 
 
 PYTHON = sys.executable

@@ -3,7 +3,6 @@
 Usage: python tools/figures.py --out out/figures
 """
 import argparse
-import math
 from pathlib import Path
 
 import matplotlib

@@ -24,7 +24,7 @@ from drivetrain_interfaces.msg import FaultState, WaveformBlock
 
 from .accelerometer import Accelerometer
 from .drivetrain import ACCELERATION_CHANNELS, DrivetrainConfig, GearPair, rated_load_torque
-from .faults import STAGES, Fault, FaultType
+from .faults import Fault, FaultType
 
 DESCRIPTION = """gear_sim_node: 6-DOF spur gear pair (21/57 teeth) with time-varying mesh stiffness and a
 tooth fault on the pinion; advances on motor_node's torque blocks.
