@@ -14,7 +14,7 @@ from fault_detector_node.replay import replay
 from graph_runner import Collector, executable, fresh_domain, start_node, stop
 
 BAGS = sorted(p for p in (Path(__file__).resolve().parents[1] / "bags").iterdir() if p.is_dir())
-REPLAY = str(Path(executable("fault_detector_node")).with_name("replay_bag"))
+REPLAY = executable("fault_detector_node", "replay_bag")
 
 
 def test_the_committed_bags_are_the_issue_s_set_and_small():
@@ -177,9 +177,7 @@ def test_recording_a_60_s_run_loses_nothing(tmp_path):
 def test_player_publishes_a_bag_back_into_a_live_detector():
     domain = fresh_domain()
     collector = Collector(domain)
-    reports = []
-    from drivetrain_interfaces.msg import FaultReport
-    collector.node.create_subscription(FaultReport, topics.DETECTOR_REPORT, reports.append, 100)
+    reports = collector.reports
     detector = start_node("fault_detector_node", domain)
     bag = next(b for b in BAGS if b.name == "flank_fracture_2")
     player = None

@@ -10,7 +10,7 @@ from signatures import OUTPUT_RATE, OperatingPoint, label, record, windows
 
 from drivetrain_bringup import topics
 from drivetrain_bringup.waveform import Waveform, to_msg
-from drivetrain_interfaces.msg import FaultReport, WaveformBlock
+from drivetrain_interfaces.msg import WaveformBlock
 from fault_detector_node.analysis import analyse_window, learn_baseline
 from fault_detector_node.classifier import FaultClassifier
 from gear_sim_node.faults import Fault
@@ -129,8 +129,7 @@ def test_malformed_input_gets_a_clear_diagnostic_and_the_node_survives():
 def test_detector_report_follows_a_runtime_fault_change_with_three_nodes():
     domain = fresh_domain()
     collector = Collector(domain)
-    reports = []
-    collector.node.create_subscription(FaultReport, topics.DETECTOR_REPORT, reports.append, 100)
+    reports = collector.reports
     gear = start_node("gear_sim_node", domain)
     detector = start_node("fault_detector_node", domain)
     assert collector.wait_for(lambda c: c.publishers_of(topics.GEAR_ACCELERATION) > 0

@@ -96,7 +96,7 @@ def plot(result):
         start = end_index - RATE - first
         window = y[start:start + RATE]
         nearest = min(reports, key=lambda r: abs(r["window_first_sample_index"] - (start + first)))
-        features, signals = analyse_window(window, RATE, nearest["shaft_frequency_hz"])
+        features, signals = analyse_window(window, RATE, nearest["shaft_frequency"])
         t = np.arange(window.shape[0]) / RATE
         axes[0, column].plot(t[:4000], window[:4000], lw=0.6)
         axes[0, column].set(title=f"{name}: pinion y acceleration", xlabel="t [s]", ylabel="m/s^2")

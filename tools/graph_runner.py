@@ -18,13 +18,14 @@ from rclpy.executors import SingleThreadedExecutor
 from drivetrain_bringup import topics
 from drivetrain_bringup.qos import STATE, STREAM
 from drivetrain_bringup.waveform import MalformedWaveform, from_msg
-from drivetrain_interfaces.msg import FaultState, WaveformBlock
+from drivetrain_interfaces.msg import FaultReport, FaultState, WaveformBlock
 
 TOOLS = Path(__file__).resolve().parent
 
 
-def executable(package: str) -> str:
-    return os.path.join(get_package_prefix(package), "lib", package, package)
+def executable(package: str, name: str | None = None) -> str:
+    """Where `ros2 run <package> <name>` finds the executable (name defaults to the package's)."""
+    return os.path.join(get_package_prefix(package), "lib", package, name or package)
 
 
 _domains = iter(range(int(os.environ.get("ROS_DOMAIN_ID", "0")) + 1, 10**6))
@@ -44,7 +45,7 @@ def domain_env(domain: int | None) -> dict:
 
 def start_node(package: str, domain: int | None = None, params_file: str | None = None,
                executable_name: str | None = None, **params) -> subprocess.Popen:
-    args = [os.path.join(get_package_prefix(package), "lib", package, executable_name or package)]
+    args = [executable(package, executable_name)]
     if params or params_file:
         args.append("--ros-args")
     if params_file:
@@ -91,11 +92,12 @@ class Collector:
         rclpy.init(context=self.context, domain_id=domain)
         self.node = rclpy.create_node("test_collector", context=self.context)
         self.lock = threading.RLock()
-        self.accel, self.motor_speed, self.fault_states, self.diagnostics = [], [], [], []
+        self.accel, self.motor_speed, self.fault_states, self.diagnostics, self.reports = [], [], [], [], []
         self.node.create_subscription(WaveformBlock, topics.GEAR_ACCELERATION, self._keep(self.accel, True), STREAM)
         self.node.create_subscription(WaveformBlock, topics.MOTOR_SPEED, self._keep(self.motor_speed, True), STREAM)
         self.node.create_subscription(FaultState, topics.GEAR_FAULT_STATE, self._keep(self.fault_states), STATE)
         self.node.create_subscription(DiagnosticArray, topics.DIAGNOSTICS, self._keep(self.diagnostics), 100)
+        self.node.create_subscription(FaultReport, topics.DETECTOR_REPORT, self._keep(self.reports), 100)
         self.executor = SingleThreadedExecutor(context=self.context)
         self.executor.add_node(self.node)
         self._thread = threading.Thread(target=self._spin, daemon=True)

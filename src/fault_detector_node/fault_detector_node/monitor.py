@@ -50,6 +50,23 @@ class MonitorEvent:
     window_samples: int = 0
 
 
+def report_fields(event: MonitorEvent) -> dict:
+    """A window's verdict and features under FaultReport's field names: the live node's message and the
+    replay's JSON line are both made of this."""
+    features, verdict = event.report
+    orders = sorted(features.sideband_levels_db)
+    return {
+        "window_first_sample_index": event.window_start, "window_sample_count": event.window_samples,
+        "verdict": verdict.verdict, "fault_type": verdict.fault_type, "stage": verdict.stage,
+        "confidence": verdict.confidence, "shaft_frequency": features.shaft_frequency,
+        "mesh_frequency": features.mesh_frequency, "sideband_orders": orders,
+        "sideband_levels_db": [features.sideband_levels_db[k] for k in orders],
+        "sideband_extent": features.sideband_extent, "rms": features.rms, "kurtosis": features.kurtosis,
+        "crest_factor": features.crest_factor, "fm4": features.fm4, "na4": features.na4,
+        "phase_area_ratio": features.phase_area_ratio, "summary": verdict.summary,
+    }
+
+
 class WindowMonitor:
     def __init__(self, window: float, overlap: float, channel: str, settings: AnalysisSettings,
                  classifier: FaultClassifier, baseline: Baseline | None = None, baseline_windows: int = 3):

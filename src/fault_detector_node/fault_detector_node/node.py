@@ -15,7 +15,7 @@ from drivetrain_interfaces.msg import FaultReport, WaveformBlock
 
 from .analysis import AnalysisSettings, Baseline
 from .classifier import DEFAULT_MODEL, FaultClassifier
-from .monitor import SpeedHistory, WindowMonitor
+from .monitor import SpeedHistory, WindowMonitor, report_fields
 
 DESCRIPTION = """fault_detector_node: sideband, time-synchronous-average and phase-portrait diagnostics of
 the gear accelerometer stream (gear/acceleration), with the shaft speed from motor/speed (estimated from the
@@ -69,21 +69,13 @@ class FaultDetectorNode(Node):
             if event.problem:
                 self._trouble(event.problem)
             if event.report is not None:
-                self._publish(event.report, event.window_start, event.window_samples, block.sample_rate)
+                self._publish(event, block.sample_rate)
 
-    def _publish(self, result, first_index: int, count: int, rate: float) -> None:
-        features, verdict = result
-        msg = FaultReport(window_first_sample_index=first_index, window_sample_count=count,
-                          verdict=verdict.verdict, fault_type=verdict.fault_type, stage=verdict.stage,
-                          confidence=verdict.confidence, shaft_frequency=features.shaft_frequency,
-                          mesh_frequency=features.mesh_frequency,
-                          sideband_orders=sorted(features.sideband_levels_db),
-                          sideband_levels_db=[features.sideband_levels_db[k]
-                                              for k in sorted(features.sideband_levels_db)],
-                          sideband_extent=features.sideband_extent, rms=features.rms, kurtosis=features.kurtosis,
-                          crest_factor=features.crest_factor, fm4=features.fm4, na4=features.na4,
-                          phase_area_ratio=features.phase_area_ratio, summary=verdict.summary)
-        msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(round(first_index / rate * 1e9), 1_000_000_000)
+    def _publish(self, event, rate: float) -> None:
+        features, verdict = event.report
+        msg = FaultReport(**report_fields(event))
+        msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(round(event.window_start / rate * 1e9),
+                                                                1_000_000_000)
         msg.header.frame_id = "gearbox"
         self._report_pub.publish(msg)
         level = {"healthy": OK, "fault": ERROR}.get(verdict.verdict, WARN)
@@ -92,7 +84,7 @@ class FaultDetectorNode(Node):
             "confidence": verdict.confidence, "shaft_frequency_hz": features.shaft_frequency,
             "shaft_frequency_source": features.shaft_frequency_source, "max_sideband_db": features.max_sideband_db,
             "sideband_extent": features.sideband_extent, "fm4": features.fm4, "na4": features.na4,
-            "phase_area_ratio": features.phase_area_ratio, "window_first_sample_index": first_index},
+            "phase_area_ratio": features.phase_area_ratio, "window_first_sample_index": event.window_start},
             stamp=msg.header.stamp)
 
     def _trouble(self, text: str) -> None:

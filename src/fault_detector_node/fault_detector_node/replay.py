@@ -17,7 +17,7 @@ from drivetrain_bringup.waveform import MalformedWaveform, from_msg
 
 from .analysis import AnalysisSettings
 from .classifier import DEFAULT_MODEL, FaultClassifier
-from .monitor import SpeedHistory, WindowMonitor
+from .monitor import SpeedHistory, WindowMonitor, report_fields
 
 ACCEL = "/gear/acceleration"
 SPEED = "/motor/speed"
@@ -62,15 +62,7 @@ def replay(path: str, window: float = 1.0, overlap: float = 0.5, channel: str = 
             if event.problem:
                 bag.problems.append(event.problem)
             if event.report is not None:
-                features, verdict = event.report
-                reports.append({
-                    "window_first_sample_index": event.window_start, "window_sample_count": event.window_samples,
-                    "time_s": event.window_start / block.sample_rate, "verdict": verdict.verdict,
-                    "fault_type": verdict.fault_type, "stage": verdict.stage, "confidence": verdict.confidence,
-                    "shaft_frequency_hz": features.shaft_frequency, "max_sideband_db": features.max_sideband_db,
-                    "sideband_extent": features.sideband_extent, "fm4": features.fm4,
-                    "kurtosis": features.kurtosis, "phase_area_ratio": features.phase_area_ratio,
-                    "summary": verdict.summary})
+                reports.append(dict(report_fields(event), time_s=event.window_start / block.sample_rate))
     for topic in (ACCEL, TRUTH):
         if topic not in bag.topics:
             bag.problems.append(f"the bag has no {topic} (it has: {', '.join(sorted(bag.topics)) or 'nothing'})")
@@ -95,7 +87,8 @@ def print_summary(result: ReplayResult, out=sys.stdout) -> None:
     print(f"{'t [s]':>6}  {'true fault':<20} {'detector':<30} {'max SB [dB]':>11} {'FM4':>7} {'phase':>6}", file=out)
     for r in result.reports:
         print(f"{r['time_s']:6.1f}  {truth_at(r['window_first_sample_index'], result.truth):<20} "
-              f"{detected_label(r):<30} {r['max_sideband_db']:11.1f} {r['fm4']:7.1f} {r['phase_area_ratio']:6.2f}",
+              f"{detected_label(r):<30} {max(r['sideband_levels_db']):11.1f} {r['fm4']:7.1f} "
+              f"{r['phase_area_ratio']:6.2f}",
               file=out)
     print(f"{len(result.reports)} windows from {result.bag.messages} messages of {result.bag.path}", file=out)
     for problem in result.bag.problems:

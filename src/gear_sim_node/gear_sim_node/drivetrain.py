@@ -20,7 +20,7 @@ from motor_node.inverter import InverterParameters
 
 from .faults import Fault
 from .gear_dynamics import (COUPLED, GEAR_ONLY, OUT_AX1, OUT_AX2, OUT_AY1, OUT_AY2, OUT_FORCE, OUT_SPEED,
-                            OUT_TORQUE, OUTPUT_SIZE, STATE_SIZE, TH1, GearDynamicsParameters, drivetrain_block,
+                            OUT_TORQUE, OUTPUT_SIZE, STATE_SIZE, GearDynamicsParameters, drivetrain_block,
                             gear_parameter_array)
 from .geometry import GearPairParameters
 from .mesh_stiffness import MeshStiffnessTable, mesh_stiffness
@@ -115,10 +115,6 @@ class GearPair:
     @property
     def load_torque(self) -> float:
         return float(self._load[0])
-
-    @property
-    def pinion_angle(self) -> float:
-        return float(self.state[TH1])
 
     def _run(self, n: int, torque: np.ndarray) -> BlockOutput:
         out = np.empty((n, OUTPUT_SIZE))

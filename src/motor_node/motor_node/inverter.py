@@ -49,12 +49,18 @@ class InverterParameters:
 
     def phase_peak_voltage(self, frequency: float) -> float:
         """Peak of the phase reference voltage [V] that the V/f law asks for at ``frequency``."""
-        line_rms = self.boost_voltage + (self.rated_voltage - self.boost_voltage) * frequency / self.rated_frequency
-        return line_rms * math.sqrt(2.0 / 3.0)
+        return float(phase_peak(self.as_array(), frequency))
 
 
 # Indices into InverterParameters.as_array()
 I_UN, I_FN, I_U0, I_AC, I_FC, I_RAMP, I_PWM = range(7)
+
+
+@kernel
+def phase_peak(ip, frequency):
+    """The V/f law with boost, U = U_0 + (U_N - U_0) f / f_N (line RMS), as a phase peak voltage [V]."""
+    line_rms = ip[I_U0] + (ip[I_UN] - ip[I_U0]) * frequency / ip[I_FN]
+    return line_rms * math.sqrt(2.0 / 3.0)
 
 
 @kernel
@@ -101,8 +107,7 @@ def step_voltage(ip, t, dt, theta, frequency):
     for a 10 us step at 60 Hz), so each leg's on-time against the carrier is computed exactly.
     Amplitude-invariant Clarke transform, so that eq. (26) keeps its factor 1.5.
     """
-    line_rms = ip[I_U0] + (ip[I_UN] - ip[I_U0]) * frequency / ip[I_FN]
-    peak = line_rms * math.sqrt(2.0 / 3.0)
+    peak = phase_peak(ip, frequency)
     theta1 = theta + TWO_PI * frequency * dt
     s0, c0 = math.sin(theta), math.cos(theta)
     s1, c1 = math.sin(theta1), math.cos(theta1)
