@@ -11,6 +11,8 @@ setup(
         ("share/" + package_name, ["package.xml"]),
     ],
     install_requires=["setuptools"],
+    # The finite-element stiffness check (gear_sim_node.tooth_fem); the node does not need it.
+    extras_require={"fem": ["gmsh", "scikit-fem"]},
     zip_safe=True,
     maintainer="drivetrain-twin maintainers",
     maintainer_email="maintainers@drivetrain-twin.dev",

@@ -1,0 +1,72 @@
+"""The finite-element check of the stiffness model (gear_sim_node's "fem" extra: gmsh + scikit-fem).
+
+A reduced version of tools/fem_stiffness_report.py: a coarse mesh, a few positions and stages, checked against
+the committed table (docs/stiffness_fem.json), and the mesh-convergence criterion on two refinement levels.
+"""
+import json
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from gear_sim_node.faults import Fault, FaultType
+from gear_sim_node.geometry import GearPairParameters
+from gear_sim_node.tooth_fem import FemSettings, ToothFEM, build_mesh, compare_with_pem, path_positions
+
+REPORT = Path(__file__).resolve().parents[1] / "docs" / "stiffness_fem.json"
+PAIR = GearPairParameters()
+COARSE = FemSettings(tooth_element_size=0.4e-3)
+# The committed table's mesh is 0.1 mm; in the report's convergence study the coarse (0.4 mm) values lie within
+# 1.4 % of it (TRF 3 at the tip; the others within 0.4 %), so 2 % leaves room without hiding a real change.
+COARSE_TOLERANCE = 0.02
+
+
+@pytest.fixture(scope="module")
+def report():
+    return json.loads(REPORT.read_text())
+
+
+@pytest.fixture(scope="module")
+def coarse_healthy():
+    return ToothFEM(PAIR.pinion, PAIR.material, Fault(), COARSE)
+
+
+def test_slits_open_and_loose_pieces_go():
+    healthy = build_mesh(PAIR.pinion, Fault(), COARSE)
+    interior = build_mesh(PAIR.pinion, Fault(FaultType.FLANK_FRACTURE, 1), COARSE)
+    broken = build_mesh(PAIR.pinion, Fault(FaultType.INTERIOR_FATIGUE, 2), COARSE)
+    assert healthy.opened_nodes == 0 and healthy.removed_triangles == 0
+    assert interior.opened_nodes > 10 and interior.removed_triangles == 0  # an interior crack: faces split, tips joined
+    assert broken.removed_triangles > 100
+
+
+@pytest.mark.parametrize("fault", [Fault(), Fault(FaultType.ROOT_FRACTURE, 3), Fault(FaultType.FLANK_FRACTURE, 2),
+                                   Fault(FaultType.INTERIOR_FATIGUE, 1)], ids=lambda f: f"{f.type.value}_{f.stage}")
+def test_mesh_convergence_under_one_percent(fault):
+    s = path_positions(PAIR, 8)[[0, 3, 6]]
+    levels = [compare_with_pem(PAIR, fault, s, replace(COARSE, tooth_element_size=size)).fem
+              for size in (0.4e-3, 0.2e-3)]
+    change = np.abs(levels[1] / levels[0] - 1)
+    print(f"{fault.type.value} {fault.stage}: stiffness change 0.4 -> 0.2 mm: {np.round(100 * change, 3)} %")
+    assert np.all(change < 0.01)
+
+
+@pytest.mark.parametrize("fault", [Fault(), Fault(FaultType.ROOT_FRACTURE, 2), Fault(FaultType.FLANK_FRACTURE, 3),
+                                   Fault(FaultType.INTERIOR_FATIGUE, 2)], ids=lambda f: f"{f.type.value}_{f.stage}")
+def test_coarse_run_reproduces_the_committed_table(report, coarse_healthy, fault):
+    key = "healthy" if fault == Fault() else \
+        {FaultType.ROOT_FRACTURE: "TRF", FaultType.FLANK_FRACTURE: "TFF", FaultType.INTERIOR_FATIGUE: "TIFF"}[
+            fault.type] + f" {fault.stage}"
+    index = np.array(report["table_index"])[[1, 4, 6]]
+    s = np.array(report["positions_m"])[index]
+    comparison = compare_with_pem(PAIR, fault, s, COARSE, coarse_healthy)
+    per_width = 1.0 / PAIR.face_width / 1e9
+    fem, pem = comparison.fem * per_width, comparison.pem * per_width
+    committed_fem = np.array(report["faults"][key]["fem"])[index]
+    committed_pem = np.array(report["faults"][key]["pem"])[index]
+    print(f"{key}: FEM coarse {np.round(fem, 3)} vs committed {np.round(committed_fem, 3)}; PEM {np.round(pem, 3)}")
+    np.testing.assert_allclose(pem, committed_pem, rtol=1e-9)  # the PEM has not changed since the report
+    assert np.array_equal(fem == 0, committed_fem == 0)  # the same contacts have no load path
+    loaded = committed_fem > 0
+    np.testing.assert_allclose(fem[loaded], committed_fem[loaded], rtol=COARSE_TOLERANCE)
