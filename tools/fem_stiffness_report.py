@@ -254,7 +254,7 @@ def markdown(pair, data: dict) -> str:
               + " |",
               "| body compliance [mm um/N]: PEM (Sainsot) | " + " | ".join(fmt(d["pem_body_compliance"], 4)) + " |",
               "| FEM, plane strain | " + " | ".join(fmt(d["fem_plane_strain"])) + " |",
-              f"| FEM, root fillet 0.38 m | " + " | ".join(fmt(d["fem_fillet"])) + " |",
+              "| FEM, root fillet 0.38 m | " + " | ".join(fmt(d["fem_fillet"])) + " |",
               "| local contact part / PEM Hertz compliance [-] | " + " | ".join(fmt(d["local_over_hertz"])) + " |",
               ""]
     iso = data["iso"]

@@ -17,15 +17,16 @@ crack geometry dataclasses of ``faults``. From them it builds a 2D body:
   compression, G for shear) are the plane-stress beam, so the comparison tests the beam idealisation and not
   the constitutive assumption. Plane strain (a wide face, 1/(1 - nu^2) stiffer in bending) is available.
 
-Load and compliance. A unit force per unit face width acts along the line of action, spread uniformly over a
-short patch of the flank (``load_patch``) centred on the contact point. The compliance is the displacement
-along the force of a *reference point* on the line of action inside the tooth: where that line meets the tooth
-centre line (the point the body term's u_f is measured to), or, when a crack crosses the line before the centre
-line, halfway to the crack (the middle of the ligament that carries the load). Any point of the force line gives
-the same value for the rigid motion of the material around it, so this is the tooth's deflection without the
-local deformation between the contact surface and the reference point: that part belongs to the contact, which
-the potential-energy model counts in its constant Hertz term (eq. 2) and which we therefore exclude here. The
-FEM tooth compliance compares with the PEM's bending + shear + axial + body terms.
+Load and compliance. A unit force per unit face width acts along the line of action, as an elliptical pressure
+over a short patch of the flank (``load_patch``) centred on the contact point. The potential-energy model counts
+all contact deformation in its constant Hertz term (eq. 2) and keeps that term unchanged by cracks, so the FEM
+tooth compliance leaves the local deformation out in the same way. On the healthy tooth it is the displacement
+along the force of the point where the line of action meets the tooth centre line (the point the body term's
+u_f is measured to): any point of the force line gives the same value for the rigid motion of the material
+around it, so this is the tooth's deflection without the deformation between the contact surface and that point.
+That local part (the load's work-conjugate displacement less the centre-line point's) is defined once, on the
+healthy tooth, and subtracted from a faulty tooth's load displacement (``tooth_compliance``). The FEM tooth
+compliance compares with the PEM's bending + shear + axial + body terms.
 
 Coordinates: the gear centre at the origin, the tooth centre line along +Y, the loaded flank on the +X side;
 the tooth's own (x, h) of the potential-energy model map to (X, Y) = (h, x + R_r cos(alpha_3)). Metres.
@@ -33,7 +34,7 @@ the tooth's own (x, h) of the potential-energy model map to (X, Y) = (h, x + R_r
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -81,11 +82,6 @@ class FemSettings:
         if self.load_patch < 2 * self.tooth_element_size:
             raise ValueError(f"the load patch ({self.load_patch * 1e3:.2f} mm) must span at least two tooth "
                              f"elements ({self.tooth_element_size * 1e3:.2f} mm each)")
-
-    def refined(self, factor: float) -> "FemSettings":
-        """The same model with every element size divided by ``factor``."""
-        return replace(self, tooth_element_size=self.tooth_element_size / factor,
-                       body_element_size=self.body_element_size / factor)
 
 
 # --- crack geometry in the tooth's (x, h) coordinates ---------------------------------------------------------
@@ -326,7 +322,8 @@ def build_mesh(gear: GearParameters, fault: Fault = Fault(), settings: FemSettin
     renumber = np.full(points.shape[1], -1, dtype=np.int64)
     renumber[used] = np.arange(used.shape[0])
     fixed = fixed[renumber[fixed] >= 0]
-    return ToothMesh(points[:, used], renumber[triangles].T.copy(), renumber[fixed], points.shape[1] - meshed_nodes,
+    return ToothMesh(np.ascontiguousarray(points[:, used]), np.ascontiguousarray(renumber[triangles].T),
+                     renumber[fixed], points.shape[1] - meshed_nodes,
                      removed)
 
 
