@@ -88,7 +88,7 @@ def diagnostics(pair, settings: FemSettings, s: np.ndarray) -> dict:
     strain = ToothFEM(pair.pinion, material, Fault(), replace(settings, plane="strain")).solve(alpha)[1]
     fillet = ToothFEM(pair.pinion, material, Fault(), replace(settings, fillet_radius=0.38 * pair.pinion.module)
                       ).solve(alpha)[1]
-    hertz = 4.0 * (1.0 - material.poisson_ratio ** 2) / (math.pi * material.youngs_modulus)
+    hertz = PairStiffnessModel(pair).hertz_compliance  # eq. (2), per unit face width
     k = lambda c: (1.0 / np.asarray(c) / UNIT).tolist()  # noqa: E731  compliance per width -> N/(mm um)
     return {
         "fem_bore": k(centre), "pem_total": k(pem.total),
@@ -110,7 +110,7 @@ def iso_comparison(pair, settings: FemSettings) -> dict:
                             grading_distance=2 * settings.grading_distance)
     c_gear = tooth_compliance(ToothFEM(pair.gear, material, Fault(), gear_settings),
                               mesh.load_angle(np.array([s_pitch]), False))[0]
-    hertz = 4.0 * (1.0 - material.poisson_ratio ** 2) / (math.pi * material.youngs_modulus)
+    hertz = PairStiffnessModel(pair).hertz_compliance  # eq. (2), per unit face width
     fem_pair = 1.0 / (hertz + c_pinion + c_gear) / UNIT
     pem_pair = float(PairStiffnessModel(pair).stiffness(np.array([s_pitch]))[0]) / pair.face_width / UNIT
     iso = iso6336_single_stiffness(pair) / UNIT

@@ -306,10 +306,6 @@ def build_mesh(gear: GearParameters, fault: Fault = Fault(), settings: FemSettin
                     crack_edges.append(index[nodes.astype(np.int64)].reshape(-1, 2))
     finally:
         gmsh.finalize()
-    # Counter-clockwise triangles (scikit-fem does not need it, but the area check below does).
-    a, b, c = (points[:, triangles[:, i]] for i in range(3))
-    flip = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]) < 0
-    triangles[flip] = triangles[flip][:, [0, 2, 1]]
     meshed_nodes = points.shape[1]
     if crack_edges:
         points, triangles = _open_slits(points, triangles, np.vstack(crack_edges))
@@ -527,12 +523,6 @@ class StiffnessComparison:
     fem: np.ndarray  # [N/m] 0 where the contact has no load path
     pem: np.ndarray  # [N/m] bending + shear + axial + body (no Hertz), 0 where no load path
     dofs: int  # of the faulty tooth's FEM model
-
-    @property
-    def relative_difference(self) -> np.ndarray:
-        """(PEM - FEM) / FEM, FEM the reference as in the paper's Tables 3-4; NaN where FEM is 0."""
-        with np.errstate(divide="ignore", invalid="ignore"):
-            return np.where(self.fem > 0, (self.pem - self.fem) / self.fem, np.nan)
 
 
 def compare_with_pem(pair: GearPairParameters, fault: Fault, s: np.ndarray, settings: FemSettings = FemSettings(),
