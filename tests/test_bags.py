@@ -25,6 +25,9 @@ def test_the_committed_bags_are_the_issue_s_set_and_small():
         assert sum(f.stat().st_size for f in bag.iterdir()) < 5 * 2**20, bag
 
 
+COMPLETE_FRACTURES = ("root_fracture 4", "flank_fracture 4", "interior_fatigue 2")
+
+
 @pytest.mark.parametrize("bag", BAGS, ids=[b.name for b in BAGS])
 def test_replay_verdicts_agree_with_the_bag_s_ground_truth(bag):
     result = replay(bag)
@@ -47,6 +50,8 @@ def test_replay_verdicts_agree_with_the_bag_s_ground_truth(bag):
             assert report["verdict"] in ("fault", "fault_type_undetermined"), (bag.name, report)
             if report["verdict"] == "fault":  # detected, and never the wrong type
                 assert report["fault_type"] == truth.split()[0], (bag.name, report)
+            if truth in COMPLETE_FRACTURES:  # these are typed, not left undetermined
+                assert report["verdict"] == "fault", (bag.name, report)
             if truth == "flank_fracture 2":
                 assert (report["fault_type"], report["stage"]) == ("flank_fracture", 2), report
         assert truths

@@ -11,7 +11,7 @@ from signatures import OUTPUT_RATE, OperatingPoint, label, record, windows
 from drivetrain_bringup import topics
 from drivetrain_bringup.waveform import Waveform, to_msg
 from drivetrain_interfaces.msg import WaveformBlock
-from fault_detector_node.analysis import analyse_window, learn_baseline
+from fault_detector_node.analysis import analyse_window, entry_transient_deficit, learn_baseline
 from fault_detector_node.classifier import FaultClassifier
 from gear_sim_node.faults import Fault
 from graph_runner import Collector, fresh_domain, set_parameters, start_node, stop
@@ -55,8 +55,9 @@ def test_phase_portrait_grows_with_a_complete_fracture_and_least_under_tff():
     assert ratio["interior_fatigue_2"] > 3 * ratio["flank_fracture_4"]
 
 
-@pytest.mark.xfail(strict=True, reason="the paper orders TRF 4 above TIFF 2; in this model TIFF 2 (the tooth "
-                   "breaking off under load at d9) excites slightly more than TRF 4: see docs/detector_evaluation.md")
+@pytest.mark.xfail(strict=True, reason="the paper orders TRF 4 above TIFF 2; in this model TIFF 2's tooth breaks "
+                   "off while two pairs share the load, enters the free flight faster and hits slightly harder than "
+                   "TRF 4: see docs/detector_evaluation.md")
 def test_phase_portrait_orders_trf4_above_tiff2():
     f = rated_features()
     assert (np.median([w.phase_area_ratio for w in f["root_fracture_4"]])
@@ -68,11 +69,37 @@ def test_classifier_verdicts_at_the_rated_point():
     classifier = FaultClassifier.load()
     verdicts = {name: [classifier.classify(w) for w in ws] for name, ws in f.items()}
     assert all(v.verdict == "healthy" for v in verdicts["healthy"])
-    for name in ("root_fracture_4", "interior_fatigue_2"):
-        assert all(v.verdict in ("fault", "fault_type_undetermined") for v in verdicts[name]), name
-    for name, stage in (("flank_fracture_4", None), ("flank_fracture_2", 2)):
-        assert all(v.verdict == "fault" and v.fault_type == "flank_fracture" for v in verdicts[name]), name
-    assert all(v.stage == 2 for v in verdicts["flank_fracture_2"])
+    for name, kind in (("root_fracture_4", "root_fracture"), ("interior_fatigue_2", "interior_fatigue"),
+                       ("flank_fracture_4", "flank_fracture"), ("flank_fracture_2", "flank_fracture")):
+        assert all(v.verdict == "fault" and v.fault_type == kind for v in verdicts[name]), name
+    assert all(v.stage == 4 for v in verdicts["root_fracture_4"])
+    assert all(v.stage == 2 for v in verdicts["interior_fatigue_2"] + verdicts["flank_fracture_2"])
+
+
+def test_entry_transient_deficit_of_a_synthetic_tsa():
+    """A transient at every tooth entry and an impact at one; the tooth entering one pitch before the impact
+    comes without its transient (deficit 1) or with it (0). The impact may start a little after the entry."""
+    teeth, per_tooth = 21, 48
+    t = np.arange(per_tooth)
+    transient = np.exp(-t / 3.0) * np.sin(2 * np.pi * t / 6.0)
+    for delay in (0, 4):
+        for present, expected in ((False, 1.0), (True, 0.0)):
+            tsa = np.tile(transient, teeth)
+            if not present:
+                tsa[9 * per_tooth:10 * per_tooth] = 0.0
+            start = 10 * per_tooth + delay
+            tsa[start:start + 12] += 40.0 * np.exp(-np.arange(12) / 4.0) * np.sin(np.arange(1, 13))
+            deficit = entry_transient_deficit(tsa, teeth, (-1.1, -0.45))
+            assert deficit == pytest.approx(expected, abs=0.05), (delay, present)
+
+
+def test_entry_transient_deficit_tells_trf4_from_tiff2():
+    """TRF 4's tooth takes no load at its entry, TIFF 2's enters like a healthy one (the diagnosis rests on it)."""
+    f = rated_features()
+    deficit = {name: np.median([w.entry_transient_deficit for w in ws]) for name, ws in f.items()}
+    assert deficit["root_fracture_4"] > 0.7, deficit
+    assert abs(deficit["interior_fatigue_2"]) < 0.2, deficit
+    assert abs(deficit["healthy"]) < 0.1, deficit
 
 
 def test_shaft_frequency_estimated_from_the_signal_when_there_is_no_speed():

@@ -33,6 +33,7 @@ class Recording:
     fault: Fault
     accel: np.ndarray  # (n,) pinion y at OUTPUT_RATE [m/s^2], noise free
     speed: np.ndarray  # (n,) pinion speed at OUTPUT_RATE [rad/s] (what motor/speed gives, finer)
+    peak_mesh_force: float  # [N] the simulator's largest mesh force over the recording (reports only)
 
 
 def label(fault: Fault) -> str:
@@ -60,7 +61,7 @@ def record(point: OperatingPoint, faults=ALL_FAULTS, seconds: float = 3.0, settl
         out = branch.advance(blocks_of(seconds))
         accel = branch_sensor.process(out.accelerations[:, [CHANNEL]])[:, 0]
         speed = out.pinion_speed.reshape(-1, decimation).mean(axis=1)
-        recordings.append(Recording(point, fault, accel, speed))
+        recordings.append(Recording(point, fault, accel, speed, float(out.mesh_force.max())))
     return recordings
 
 
@@ -82,7 +83,7 @@ def add_noise(samples: np.ndarray, snr_db: float, rng: np.random.Generator) -> n
 
 
 def operating_grid(frequencies, load_fractions) -> list[OperatingPoint]:
-    return [OperatingPoint(f, l) for f in frequencies for l in load_fractions]
+    return [OperatingPoint(f, load) for f in frequencies for load in load_fractions]
 
 
 def featurize(recordings: list[Recording], snr_db: float, seed: int, use_speed: bool = True):

@@ -11,6 +11,7 @@ gearbox diagnostics and prognostics", 2000):
   first-order sidebands); FM4 = its normalised fourth moment (3 for Gaussian noise, larger for a local fault);
 - residual signal: TSA less shaft orders 1-2 and the mesh harmonics; NA4 = its fourth moment over the square of
   its variance in the healthy baseline (its own variance when there is no baseline);
+- entry-transient deficit (this project's, for the tooth that fails completely): see ``entry_transient_deficit``;
 - phase portrait: displacement against velocity, both integrated from the acceleration in the frequency
   domain above ``highpass`` (no drift); its "unstable region" measured as the area the trajectory occupies on
   a grid in units of the healthy baseline's standard deviations, relative to the baseline's own area.
@@ -31,11 +32,19 @@ class AnalysisSettings:
     sideband_orders: int = 6  # k = 1 ... 6 on each side of f_m and of 2 f_m
     floor_margin_db: float = 6.0  # a sideband "stands above the floor" this much above the local median
     highpass: float = 100.0  # [Hz] lower edge of the integration to velocity and displacement
-    tsa_points: int = 1024  # TSA samples per revolution
+    tsa_points: int = 1008  # TSA samples per revolution: a multiple of pinion_teeth (whole samples per pitch)
     phase_cell: float = 0.25  # [baseline standard deviations] grid cell of the phase-portrait area
     shaft_range: tuple[float, float] = (8.0, 40.0)  # [Hz] search range of the shaft frequency estimate
     carrier_frequency: float = 2500.0  # [Hz] of the inverter feeding the motor (for its f_c +- 3 f_1 lines)
     pole_pairs: int = 2  # of the motor (f_1 is about pole_pairs x f_r)
+    # [pinion pitches] where the faulty tooth's entry lies relative to the once-per-revolution impact: one
+    # pitch before it, ending before the contact loss that precedes the impact by (contact ratio - 1) ~ 0.33
+    entry_window: tuple[float, float] = (-1.1, -0.45)
+
+    def __post_init__(self):
+        if self.tsa_points % self.pinion_teeth:
+            raise ValueError(f"tsa_points ({self.tsa_points}) must be a multiple of pinion_teeth "
+                             f"({self.pinion_teeth})")
 
 
 @dataclass(frozen=True)
@@ -74,12 +83,7 @@ class WindowFeatures:
     fm4: float = 0.0
     na4: float = 0.0
     phase_area_ratio: float = float("nan")
-    # Shape of the once-per-revolution disturbance in the TSA below the mesh order: the share of the
-    # revolution where it exceeds half its peak, and the ratio of orders 15-20 to orders 1-7. A tooth that
-    # carries nothing over its whole engagement (TRF 4) gives a longer, smoother deficit than one that breaks
-    # off part-way (TIFF 2).
-    tsa_pulse_width: float = 0.0
-    tsa_order_ratio: float = 0.0
+    entry_transient_deficit: float = 0.0  # share of the faulty tooth's entry transient that is missing [-]
 
     @property
     def mean_sideband_db(self) -> float:
@@ -146,14 +150,29 @@ def tsa_signals(tsa: np.ndarray, teeth: int) -> tuple[np.ndarray, np.ndarray]:
     return _remove_orders(tsa, shaft | mesh | sidebands), _remove_orders(tsa, shaft | mesh)
 
 
-def tsa_pulse_shape(tsa: np.ndarray, teeth: int) -> tuple[float, float]:
-    orders = np.fft.rfft(tsa)
-    below_mesh = np.where(np.arange(orders.shape[0]) < teeth - 2, orders, 0.0)
-    below_mesh[0] = 0.0
-    pulse = np.fft.irfft(below_mesh, tsa.shape[0])
-    width = float(np.mean(np.abs(pulse) > 0.5 * np.abs(pulse).max()))
-    magnitude = np.abs(orders)
-    return width, float(magnitude[15:teeth].sum() / magnitude[1:8].sum())
+def entry_transient_deficit(tsa: np.ndarray, teeth: int, window: tuple[float, float]) -> float:
+    """How much of the usual tooth-entry transient is missing where the faulty tooth enters mesh.
+
+    Every tooth entering mesh steps the mesh stiffness up and leaves the same transient in the TSA, once per
+    pitch. A tooth that carries nothing (TRF 4) takes no load at its entry, so its transient is absent; one
+    that carries until it breaks off part-way (TIFF 2) enters like a healthy tooth. Both lose contact later
+    in the same place and the impact when the next tooth takes up the load dominates the signal, so this is
+    where the two differ. The faulty tooth's entry is found from that impact (the start of the largest departure
+    from the tooth-periodic pattern): it lies one pitch earlier. The result is the least-squares amplitude of the
+    missing healthy transient in ``window`` (pitches relative to the impact): about 1 when the tooth takes no
+    load at entry, 0 for a healthy entry or when there is no impact.
+    """
+    per_tooth = tsa.shape[0] // teeth
+    pattern = np.tile(np.median(tsa.reshape(teeth, per_tooth), axis=0), teeth)
+    departure = tsa - pattern
+    size = np.abs(departure)
+    peak = int(np.argmax(size))
+    # the impact starts when the next tooth enters mesh; its largest swing may come a few samples later
+    before = (peak - np.arange(per_tooth // 4, -1, -1)) % tsa.shape[0]
+    impact = int(before[np.argmax(size[before] >= 0.25 * size[peak])])
+    at = (impact + np.arange(int(round(window[0] * per_tooth)), int(round(window[1] * per_tooth)))) % tsa.shape[0]
+    energy = float(pattern[at] @ pattern[at])
+    return float(-(departure[at] @ pattern[at]) / energy) if energy > 0 else 0.0
 
 
 def fourth_moment_ratio(signal: np.ndarray, variance: float | None = None) -> float:
@@ -227,7 +246,6 @@ def analyse_window(samples: np.ndarray, sample_rate: float, shaft_frequency: flo
     rms = float(np.sqrt(np.mean(centred ** 2)))
     tsa = time_synchronous_average(centred, sample_rate, fr, settings.tsa_points)
     difference, residual = tsa_signals(tsa, z)
-    pulse_width, order_ratio = tsa_pulse_shape(tsa, z)
     velocity, displacement = integrate(samples, sample_rate, settings.highpass)
     ratio = float("nan")
     if baseline is not None:
@@ -242,7 +260,8 @@ def analyse_window(samples: np.ndarray, sample_rate: float, shaft_frequency: flo
         inverter_lines=inverter, rms=rms, kurtosis=float(kurtosis(centred, fisher=False)),
         crest_factor=float(np.abs(centred).max() / rms), fm4=fourth_moment_ratio(difference),
         na4=fourth_moment_ratio(residual, baseline.residual_variance if baseline else None),
-        phase_area_ratio=ratio, tsa_pulse_width=pulse_width, tsa_order_ratio=order_ratio)
+        phase_area_ratio=ratio,
+        entry_transient_deficit=entry_transient_deficit(tsa, z, settings.entry_window))
     signals = {"spectrum": spectrum, "tsa": tsa, "velocity": velocity, "displacement": displacement}
     return features, signals
 

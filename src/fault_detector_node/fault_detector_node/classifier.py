@@ -22,12 +22,10 @@ import numpy as np
 from .analysis import WindowFeatures
 
 FEATURE_NAMES = ("mean_sideband_db", "max_sideband_db", "sideband_extent", "log_kurtosis", "log_crest_factor",
-                 "log_fm4", "mesh_to_second_mesh_db", "second_mesh_sideband_db", "tsa_pulse_width",
-                 "log_tsa_order_ratio")
+                 "log_fm4", "mesh_to_second_mesh_db", "second_mesh_sideband_db", "entry_transient_deficit")
 
-# Detection uses the spectral and statistical features only: the TSA shape features vary with the
-# operating point in healthy windows too (they raised held-out false alarms from 0 to 4 %), while they
-# help to tell fault types apart.
+# Detection uses the spectral and statistical features only. The entry-transient deficit locates the faulty
+# tooth by its impact, so it means something only once there is one: it serves the diagnosis.
 DETECTION_FEATURES = 8
 
 DEFAULT_MODEL = Path(__file__).resolve().parent / "model" / "detector_model.json"
@@ -38,8 +36,8 @@ def feature_vector(f: WindowFeatures) -> np.ndarray:
         if f.second_sideband_levels_db else 0.0
     return np.array([f.mean_sideband_db, f.max_sideband_db, f.sideband_extent, np.log10(f.kurtosis),
                      np.log10(f.crest_factor), np.log10(f.fm4),
-                     20 * np.log10(f.mesh_level / f.second_mesh_level), second, f.tsa_pulse_width,
-                     np.log10(f.tsa_order_ratio)])
+                     20 * np.log10(f.mesh_level / f.second_mesh_level), second,
+                     f.entry_transient_deficit])
 
 
 @dataclass(frozen=True)
@@ -96,7 +94,8 @@ class FaultClassifier:
             by_type[kind] = by_type.get(kind, 0.0) + p
         kind, p_type = max(by_type.items(), key=lambda item: item[1])
         detail = (f"distance {distance:.1f} from healthy; sidebands to +-{features.sideband_extent} f_r, "
-                  f"max {features.max_sideband_db:.1f} dB re mesh, FM4 {features.fm4:.1f}")
+                  f"max {features.max_sideband_db:.1f} dB re mesh, FM4 {features.fm4:.1f}, "
+                  f"entry-transient deficit {features.entry_transient_deficit:.2f}")
         if p_type < self.type_confidence:
             ranked = sorted(by_type.items(), key=lambda item: -item[1])[:2]
             return Verdict("fault_type_undetermined", "", 0, float(p_type), distance,

@@ -84,7 +84,9 @@ class FaultDetectorNode(Node):
             "confidence": verdict.confidence, "shaft_frequency_hz": features.shaft_frequency,
             "shaft_frequency_source": features.shaft_frequency_source, "max_sideband_db": features.max_sideband_db,
             "sideband_extent": features.sideband_extent, "fm4": features.fm4, "na4": features.na4,
-            "phase_area_ratio": features.phase_area_ratio, "window_first_sample_index": event.window_start},
+            "phase_area_ratio": features.phase_area_ratio,
+            "entry_transient_deficit": features.entry_transient_deficit,
+            "window_first_sample_index": event.window_start},
             stamp=msg.header.stamp)
 
     def _trouble(self, text: str) -> None:
