@@ -55,10 +55,8 @@ def test_phase_portrait_grows_with_a_complete_fracture_and_least_under_tff():
     assert ratio["interior_fatigue_2"] > 3 * ratio["flank_fracture_4"]
 
 
-@pytest.mark.xfail(strict=True, reason="the paper orders TRF 4 above TIFF 2; in this model TIFF 2's tooth breaks "
-                   "off while two pairs share the load, enters the free flight faster and hits slightly harder than "
-                   "TRF 4: see docs/detector_evaluation.md")
 def test_phase_portrait_orders_trf4_above_tiff2():
+    """TIFF 2's tooth carries until it breaks off in the single-pair zone: a shorter free flight than TRF 4's."""
     f = rated_features()
     assert (np.median([w.phase_area_ratio for w in f["root_fracture_4"]])
             > np.median([w.phase_area_ratio for w in f["interior_fatigue_2"]]))

@@ -101,8 +101,8 @@ def write_report(rows, impact_ratios, seconds):
               f"{overall['interior_fatigue_2'][2]:.1%}; TFF 4 detected {overall['flank_fracture_4'][1]:.1%}, typed "
               f"{overall['flank_fracture_4'][2]:.1%} (worst noise level: TRF 4 {worst('root_fracture_4'):.1%}, "
               f"TIFF 2 {worst('interior_fatigue_2'):.1%}, TFF 4 {worst('flank_fracture_4'):.1%}). TRF 4 and TIFF 2 "
-              "both lose contact in the single-pair zone and their impacts look alike; what tells them apart is "
-              "the entry-transient deficit (medians below): the broken-off root takes no load at its entry, the "
+              "both lose contact once per revolution and end it with an impact; what tells them apart is the "
+              "entry-transient deficit (medians below): the broken-off root takes no load at its entry, the "
               "interior fracture's tooth enters like a healthy one and breaks off later.",
               "- The healthy false-alarm rate and the stage 2-4 detection rates are in the tables above.", ""]
     clean = [r for r in rows if math.isinf(r[2])]
@@ -123,12 +123,9 @@ def write_report(rows, impact_ratios, seconds):
     verb = "holds" if ordered else "does not hold"
     lines += ["", f"- The paper's phase-portrait order TRF 4 > TIFF 2 > TFF 4 {verb} here "
               f"({area['root_fracture_4']:.2f}, {area['interior_fatigue_2']:.2f}, {area['flank_fracture_4']:.2f})."]
-    if not ordered:
-        lines.append("  Both portraits are dominated by the impact when the next tooth takes up the load after the "
-                     "free flight, and TIFF 2's is the stronger: its peak mesh force (the simulator's) is "
-                     f"{min(impact_ratios):.3f}-{max(impact_ratios):.3f} times TRF 4's over the operating points. "
-                     "TIFF 2's tooth breaks off while two pairs share the load, so the pinion enters the free "
-                     "flight with more relative speed than after TRF 4's single-pair contact.")
+    lines.append("  Both portraits are dominated by the impact when the next tooth takes up the load after the free "
+                 "flight; TIFF 2's peak mesh force (the simulator's) is "
+                 f"{min(impact_ratios):.2f}-{max(impact_ratios):.2f} times TRF 4's over these operating points.")
     lines.append("")
     confusion = np.zeros((len(CLASSES), len(PREDICTED)), dtype=int)
     for true, predicted, _, _ in rows:

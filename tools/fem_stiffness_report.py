@@ -284,7 +284,7 @@ Read with the tables above (numbers from this run; positions 1-8 as in the table
   healthy-like positions 1-3 of TIFF 1, where we have 5-7 %: its FEM set-up (not described: support, plane,
   how the contact part is removed) must sit closer to the beam model than ours. Every stage carries this offset
   where its crack does not matter (TIFF 2 at positions 1-2, TFF 4 at 1-3), and it alone takes TIFF 2 past the
-  5 % bound: relative to healthy, TIFF 2 agrees within 1.3 % at positions 1-2. Trust the FEM.
+  5 % bound: relative to healthy, TIFF 2 agrees within 1 % at positions 1-2. Trust the FEM.
 - **TFF 1 above d_6 (-15 to -26 %)**: for a load above the crack's upper end the PEM (eq. 12) keeps only the
   unloaded side of the crack (h_x + h_1) between d_2 and d_6. The stage-1 crack is interior and closed at both
   ends, so the ligament on the loaded side still carries: the FEM tooth is stiffer. The PEM's rule is a
@@ -297,13 +297,16 @@ Read with the tables above (numbers from this run; positions 1-8 as in the table
   peaks at positions 6-7 (+10, -13 %), where the ligament thickness goes to zero, as the paper describes.
   Relative to healthy the PEM's crack costs less stiffness than the FEM's at positions 5-8 (up to +23 %): the
   healthy offset hides part of it. TFF 3-4 show about +11 % at position 5, just below the spall.
-- **TIFF 1 (up to -16 % at positions 4 and 8)**: our FEM crack is the straight interior crack at gamma through
-  the centre line spanning d_7...d_8; the PEM replaces it by a narrowing 2h_x - 2h_1 for loads in that span and a
-  ligament 2h_0 for loads above d_8, numbers that do not follow from one crack shape; the PEM's TIFF 1 loses
-  more stiffness than the crack shape we mesh from the same dataclass (relative to healthy: -8 % at position 4, -5 % at 8). The PEM's h_0 was chosen (issue 3) to
-  reproduce the paper's words, not a geometry; the FEM is
-  the better statement of a real crack, but the paper's own crack shape is not given, so neither is a reference
-  for the paper's curve.
+- **TIFF 1 (-5 to -12 %)**: mostly the healthy offset; relative to healthy the two agree within 5.3 % (positions
+  6-7, where the PEM's crack costs less). Our FEM crack is the straight interior crack at gamma through the
+  centre line spanning d_7...d_8; the PEM replaces it by a narrowing 2h_x - 2h_1 for loads in that span and a
+  ligament 2h_0 for loads above d_8, numbers that do not follow from one crack shape. The PEM's h_0 was chosen
+  (issue 3) to reproduce the paper's words, not a geometry; the FEM is the better statement of a real crack, but
+  the paper's own crack shape is not given, so neither is a reference for the paper's curve.
+- **TIFF 2 at position 4 (FEM 21.5, PEM 0)**: the contact there (d = 8.89 mm) lies 0.09 mm above the plateau
+  d_9 = 8.8 mm where the segment broke away. The PEM's point load is on the lost segment; the FEM's 0.8 mm load
+  patch reaches below the crack mouth onto the tooth that remains, which carries it. The paper's Table 4 has
+  stage 2 at zero from position 4 on, which bounds d_9 below 8.89 mm (see `InteriorFatigueGeometry`).
 - **TRF 2-3 (-62 to +41 %)**: not in the paper's FEM check. The PEM's root crack (ref. [29], the limiting line)
   removes, for every section below the crack's highest point, everything between the loaded flank and the line
   through the crack tip; the real V-shaped crack removes much less for high contacts, so the PEM is far too soft

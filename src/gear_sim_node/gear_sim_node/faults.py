@@ -99,14 +99,21 @@ class InteriorFatigueGeometry:
     d_9 has broken away.
     """
 
-    d7: float = 8.5e-3  # [m]
+    # [m] the crack spans d_7..d_8 from just above the stage-2 plateau d_9 (Fig. 11 orders d_9 < d_7 < d_8)
+    d7: float = 8.85e-3
     d8: float = 11.0e-3  # [m]
     gamma: float = math.radians(67.0)  # [rad] crack flank to the centre line (nearly transverse)
-    # [m] half ligament across d_7..d_8 for a load above d_8: about 0.6 h_x(d_8). With it the stiffness
-    # partly recovers after d_8 (ratio to healthy 0.953 just below d_8, 0.978 just above), as the paper's
-    # text after eq. (23) says; a thinner ligament (h0 < ~0.5 h_x) would make it fall instead.
-    h0: float = 3.5e-3
-    d9: float = 8.0e-3  # [m] stage-2 fracture plateau on the loaded flank
+    # [m] half ligament across d_7..d_8 for a load above d_8: about 0.75 h_x(d_8). With it the stiffness
+    # partly recovers after d_8 (ratio to healthy 0.979 just below d_8, 0.990 just above), as the paper's
+    # text after eq. (23) says; a ligament thinner than about 0.6 h_x would make it stay level or fall.
+    h0: float = 4.5e-3
+    # [m] stage-2 fracture plateau on the loaded flank. The paper puts it at "half tooth height" (9.15 mm
+    # here) and Table 4 has stage 2 carrying at its position 3 (d = 7.50 mm) and nothing at position 4
+    # (8.89 mm): 8.8 mm is the closest to half height that Table 4 allows. It lies past the end of the
+    # two-pair zone (8.47 mm), so the tooth breaks while carrying alone; with the plateau inside the two-pair
+    # zone (8.0 mm, an earlier reading) the break-off threw the pinion into the free flight harder and TIFF 2
+    # vibrated 5-7 % more than TRF 4, against the paper's Fig. 19 (TRF 4 > TIFF 2).
+    d9: float = 8.8e-3
 
 
 @dataclass(frozen=True)
