@@ -148,6 +148,16 @@ def test_tiff_stage2_equals_healthy_until_d9_and_is_zero_after():
     assert np.all(r[D > d9 * MM] == 0.0)
 
 
+def test_tiff_stage2_carries_at_table4_positions_1_to_3_only_and_breaks_after_the_two_pair_zone():
+    """Table 4: stage 2 carries at positions 1-3 (middles of eight equal parts of the path) and nothing from 4
+    on. The plateau lies past the end of the two-pair zone, so the tooth breaks off while carrying alone."""
+    s = MESH.s_start + (np.arange(8) + 0.5) / 8 * (MESH.s_end - MESH.s_start)
+    k = PairStiffnessModel(PAIR, Fault("interior_fatigue", 2)).stiffness(s, faulty=True)
+    assert np.all(k[:3] > 0) and np.all(k[3:] == 0), k
+    two_pair_end = MESH.s_start + (MESH.s_end - MESH.s_start) * (MESH.contact_ratio - 1) / MESH.contact_ratio
+    assert TIFF.d9 > float(HEALTHY.pinion_contact_height(np.array([two_pair_end]))[0])
+
+
 def test_tiff_stage2_synthesised_stiffness_reaches_zero():
     assert mesh_stiffness(PAIR, Fault("interior_fatigue", 2)).stiffness.min() == 0.0
 
