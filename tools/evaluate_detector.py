@@ -113,7 +113,7 @@ def write_report(rows, impact_ratios, seconds):
     for cls in ("root_fracture_4", "interior_fatigue_2", "flank_fracture_4"):
         fs = by_class[cls]
         extent = Counter(f.sideband_extent for f in fs)
-        lines.append(f"- {cls}: sideband extent (k with f_m +- k f_r above the floor) {dict(sorted(extent.items()))}; "
+        lines.append(f"- {cls}: sideband extent (highest k with f_m +- j f_r above the floor for all j <= k) {dict(sorted(extent.items()))}; "
                      f"sidebands exceed the mesh line in {np.mean([f.sidebands_exceed_mesh for f in fs]):.0%} of "
                      f"windows; phase-portrait area ratio median {np.median([f.phase_area_ratio for f in fs]):.2f}; "
                      f"entry-transient deficit median {np.median([f.entry_transient_deficit for f in fs]):.2f}")

@@ -74,7 +74,7 @@ class WindowFeatures:
     second_mesh_level: float  # amplitude of the 2 f_m line [m/s^2]
     sideband_levels_db: dict = field(default_factory=dict)  # k -> f_m + k f_r relative to the mesh line [dB]
     second_sideband_levels_db: dict = field(default_factory=dict)  # same around 2 f_m [dB]
-    sideband_extent: int = 0  # highest k with both f_m +- k f_r above the local floor
+    sideband_extent: int = 0  # highest k with both f_m +- j f_r above the local floor for every j <= k
     sidebands_exceed_mesh: bool = False
     inverter_lines: tuple = ()  # ((frequency, amplitude), ...) of f_c - 3 f_1 and f_c + 3 f_1
     rms: float = 0.0  # [m/s^2]
