@@ -112,11 +112,15 @@ def write_report(rows, impact_ratios, seconds):
         by_class[true].append(f)
     for cls in ("root_fracture_4", "interior_fatigue_2", "flank_fracture_4"):
         fs = by_class[cls]
-        extent = Counter(f.sideband_extent for f in fs)
-        lines.append(f"- {cls}: sideband extent (highest k with f_m +- j f_r above the floor for all j <= k) {dict(sorted(extent.items()))}; "
-                     f"sidebands exceed the mesh line in {np.mean([f.sidebands_exceed_mesh for f in fs]):.0%} of "
-                     f"windows; phase-portrait area ratio median {np.median([f.phase_area_ratio for f in fs]):.2f}; "
-                     f"entry-transient deficit median {np.median([f.entry_transient_deficit for f in fs]):.2f}")
+        extent = dict(sorted(Counter(f.sideband_extent for f in fs).items()))
+        exceed = np.mean([f.sidebands_exceed_mesh for f in fs])
+        fifth = np.median([min(f.sideband_levels_db[-5], f.sideband_levels_db[5]) for f in fs])
+        area = np.median([f.phase_area_ratio for f in fs])
+        deficit = np.median([f.entry_transient_deficit for f in fs])
+        lines.append(f"- {cls}: sideband extent (highest k with f_m +- j f_r above the floor for all j <= k) "
+                     f"{extent}; sidebands exceed the mesh line in {exceed:.0%} of windows; f_m +- 5 f_r median "
+                     f"{fifth:.1f} dB re the mesh line (the weaker side); phase-portrait area ratio median "
+                     f"{area:.2f}; entry-transient deficit median {deficit:.2f}")
     area = {cls: np.median([f.phase_area_ratio for f in by_class[cls]])
             for cls in ("root_fracture_4", "interior_fatigue_2", "flank_fracture_4")}
     ordered = area["root_fracture_4"] > area["interior_fatigue_2"] > area["flank_fracture_4"]
