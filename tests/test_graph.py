@@ -109,9 +109,12 @@ def runtime_fault_change(graph):
         levels.append(sideband_levels_db(amplitude_spectrum(y[start:start + RATE], RATE), Z1 * fr, fr, 5))
     for order in levels[0]:
         assert levels[1][order] > levels[0][order] + 20.0, (order, levels[0][order], levels[1][order])
-    # The broken tooth's first impact comes within one revolution after the reported sample, none before.
+    # The broken tooth's first full impact comes within a revolution and two mesh periods of the reported
+    # sample (a change that lands late in the tooth's contact-loss zone gives only a weak first impact, and the
+    # full one follows a revolution later), none before.
     revolution = int(RATE / shaft_frequency(c, k / RATE - 1, k / RATE))
-    assert np.abs(y[k:k + revolution]).max() > 3 * np.abs(y[k - revolution:k]).max()
+    after = y[k:k + revolution + 2 * revolution // Z1]
+    assert np.abs(after).max() > 3 * np.abs(y[k - revolution:k]).max()
 
 
 def impossible_parameters(graph):
