@@ -110,8 +110,8 @@ def runtime_fault_change(graph):
     for order in levels[0]:
         assert levels[1][order] > levels[0][order] + 20.0, (order, levels[0][order], levels[1][order])
     # The broken tooth's first full impact comes within a revolution and two mesh periods of the reported
-    # sample (a change that lands late in the tooth's contact-loss zone gives only a weak first impact, and the
-    # full one follows a revolution later), none before.
+    # sample: a change that lands in or just after the broken tooth's contact-loss zone sees its first full
+    # impact about one revolution later (offline: up to 0.99 revolution to the impact's start), none before.
     revolution = int(RATE / shaft_frequency(c, k / RATE - 1, k / RATE))
     after = y[k:k + revolution + 2 * revolution // Z1]
     assert np.abs(after).max() > 3 * np.abs(y[k - revolution:k]).max()
