@@ -42,6 +42,9 @@ def test_trf_sidebands_reach_fm_pm_5_fr():
 
 def test_mesh_line_stays_visible_under_tff_and_is_exceeded_under_trf_and_tiff():
     f = rated_features()
+    # visible: further above the floor between the sidebands under TFF 4 than under either other fracture
+    assert (min(w.mesh_above_floor_db for w in f["flank_fracture_4"])
+            > max(w.mesh_above_floor_db for w in f["root_fracture_4"] + f["interior_fatigue_2"]) + 3.0)
     assert not any(w.sidebands_exceed_mesh for w in f["flank_fracture_4"])
     assert all(w.sidebands_exceed_mesh for w in f["root_fracture_4"])
     assert all(w.sidebands_exceed_mesh for w in f["interior_fatigue_2"])

@@ -114,11 +114,13 @@ def write_report(rows, impact_ratios, seconds):
         fs = by_class[cls]
         extent = dict(sorted(Counter(f.sideband_extent for f in fs).items()))
         exceed = np.mean([f.sidebands_exceed_mesh for f in fs])
+        visible = np.median([f.mesh_above_floor_db for f in fs])
         fifth = np.median([min(f.sideband_levels_db[-5], f.sideband_levels_db[5]) for f in fs])
         area = np.median([f.phase_area_ratio for f in fs])
         deficit = np.median([f.entry_transient_deficit for f in fs])
         lines.append(f"- {cls}: sideband extent (highest k with f_m +- j f_r above the floor for all j <= k) "
-                     f"{extent}; sidebands exceed the mesh line in {exceed:.0%} of windows; f_m +- 5 f_r median "
+                     f"{extent}; mesh line {visible:.1f} dB above the floor (median); sidebands exceed it in {exceed:.0%} "
+                     f"of windows; f_m +- 5 f_r median "
                      f"{fifth:.1f} dB re the mesh line (the weaker side); phase-portrait area ratio median "
                      f"{area:.2f}; entry-transient deficit median {deficit:.2f}")
     area = {cls: np.median([f.phase_area_ratio for f in by_class[cls]])

@@ -76,6 +76,7 @@ class WindowFeatures:
     second_sideband_levels_db: dict = field(default_factory=dict)  # same around 2 f_m [dB]
     sideband_extent: int = 0  # highest k with both f_m +- j f_r above the local floor for every j <= k
     sidebands_exceed_mesh: bool = False
+    mesh_above_floor_db: float = 0.0  # the mesh line over the local floor between the sidebands [dB]
     inverter_lines: tuple = ()  # ((frequency, amplitude), ...) of f_c - 3 f_1 and f_c + 3 f_1
     rms: float = 0.0  # [m/s^2]
     kurtosis: float = 0.0
@@ -231,7 +232,8 @@ def analyse_window(samples: np.ndarray, sample_rate: float, shaft_frequency: flo
     fm = z * fr
     levels = sideband_levels_db(spectrum, fm, fr, orders)
     second = sideband_levels_db(spectrum, 2 * fm, fr, orders) if 2 * fm + orders * fr < sample_rate / 2 else {}
-    floor = _local_floor(spectrum, fm, fr, orders) * 10 ** (settings.floor_margin_db / 20)
+    local_floor = _local_floor(spectrum, fm, fr, orders)
+    floor = local_floor * 10 ** (settings.floor_margin_db / 20)
     extent = 0
     for k in range(1, orders + 1):
         if min(spectrum.line(fm - k * fr), spectrum.line(fm + k * fr)) > floor:
@@ -257,6 +259,7 @@ def analyse_window(samples: np.ndarray, sample_rate: float, shaft_frequency: flo
         second_mesh_level=spectrum.line(2 * fm) if 2 * fm < sample_rate / 2 else float("nan"),
         sideband_levels_db=levels, second_sideband_levels_db=second, sideband_extent=extent,
         sidebands_exceed_mesh=max(spectrum.line(fm + k * fr) for k in levels) > spectrum.line(fm),
+        mesh_above_floor_db=20.0 * np.log10(spectrum.line(fm) / local_floor),
         inverter_lines=inverter, rms=rms, kurtosis=float(kurtosis(centred, fisher=False)),
         crest_factor=float(np.abs(centred).max() / rms), fm4=fourth_moment_ratio(difference),
         na4=fourth_moment_ratio(residual, baseline.residual_variance if baseline else None),
