@@ -119,8 +119,8 @@ def write_report(rows, impact_ratios, seconds):
         area = np.median([f.phase_area_ratio for f in fs])
         deficit = np.median([f.entry_transient_deficit for f in fs])
         lines.append(f"- {cls}: sideband extent (highest k with f_m +- j f_r above the floor for all j <= k) "
-                     f"{extent}; mesh line {visible:.1f} dB above the floor (median); sidebands exceed it in {exceed:.0%} "
-                     f"of windows; f_m +- 5 f_r median "
+                     f"{extent}; mesh line {visible:.1f} dB above the floor (median); sidebands exceed it in "
+                     f"{exceed:.0%} of windows; f_m +- 5 f_r median "
                      f"{fifth:.1f} dB re the mesh line (the weaker side); phase-portrait area ratio median "
                      f"{area:.2f}; entry-transient deficit median {deficit:.2f}")
     area = {cls: np.median([f.phase_area_ratio for f in by_class[cls]])
