@@ -38,7 +38,8 @@ class AnalysisSettings:
     carrier_frequency: float = 2500.0  # [Hz] of the inverter feeding the motor (for its f_c +- 3 f_1 lines)
     pole_pairs: int = 2  # of the motor (f_1 is about pole_pairs x f_r)
     # [pinion pitches] where the faulty tooth's entry lies relative to the once-per-revolution impact: one
-    # pitch before it, ending before the contact loss that precedes the impact by (contact ratio - 1) ~ 0.33
+    # pitch before it, ending before the contact loss, which begins no earlier than (2 - contact ratio) ~ 0.33
+    # pitch before the impact (when the tooth ahead leaves mesh)
     entry_window: tuple[float, float] = (-1.1, -0.45)
 
     def __post_init__(self):
@@ -156,9 +157,9 @@ def entry_transient_deficit(tsa: np.ndarray, teeth: int, window: tuple[float, fl
 
     Every tooth entering mesh steps the mesh stiffness up and leaves the same transient in the TSA, once per
     pitch. A tooth that carries nothing (TRF 4) takes no load at its entry, so its transient is absent; one
-    that carries until it breaks off part-way (TIFF 2) enters like a healthy tooth. Both lose contact later
-    in the same place and the impact when the next tooth takes up the load dominates the signal, so this is
-    where the two differ. The faulty tooth's entry is found from that impact (the start of the largest departure
+    that carries until it breaks off part-way (TIFF 2) enters like a healthy tooth. Both then lose contact
+    until the next tooth enters, and the impact when it takes up the load dominates the signal; the entry is
+    where the two differ most plainly. The faulty tooth's entry is found from that impact (the start of the largest departure
     from the tooth-periodic pattern): it lies one pitch earlier. The result is the least-squares amplitude of the
     missing healthy transient in ``window`` (pitches relative to the impact): about 1 when the tooth takes no
     load at entry, 0 for a healthy entry or when there is no impact.
