@@ -165,13 +165,17 @@ def entry_transient_deficit(tsa: np.ndarray, teeth: int, window: tuple[float, fl
     load at entry, 0 for a healthy entry or when there is no impact.
     """
     per_tooth = tsa.shape[0] // teeth
-    pattern = np.tile(np.median(tsa.reshape(teeth, per_tooth), axis=0), teeth)
-    departure = tsa - pattern
-    size = np.abs(departure)
+    pitches = tsa.reshape(teeth, per_tooth)
+    size = np.abs(tsa - np.tile(np.median(pitches, axis=0), teeth))
     peak = int(np.argmax(size))
     # the impact starts when the next tooth enters mesh; its largest swing may come a few samples later
     before = (peak - np.arange(per_tooth // 4, -1, -1)) % tsa.shape[0]
     impact = int(before[np.argmax(size[before] >= 0.25 * size[peak])])
+    # the healthy pattern: the mean over the pitches clear of the fault (two before the impact's, five after:
+    # the rebounds), which noise biases less than the median over all of them
+    clear = (impact // per_tooth + np.arange(6, teeth - 2)) % teeth
+    pattern = np.tile(pitches[clear].mean(axis=0), teeth)
+    departure = tsa - pattern
     at = (impact + np.arange(int(round(window[0] * per_tooth)), int(round(window[1] * per_tooth)))) % tsa.shape[0]
     energy = float(pattern[at] @ pattern[at])
     return float(-(departure[at] @ pattern[at]) / energy) if energy > 0 else 0.0
