@@ -74,6 +74,9 @@ def test_classifier_verdicts_at_the_rated_point():
                        ("flank_fracture_4", "flank_fracture"), ("flank_fracture_2", "flank_fracture")):
         assert all(v.verdict == "fault" and v.fault_type == kind for v in verdicts[name]), name
     assert all(v.stage == 4 for v in verdicts["root_fracture_4"])
+    # TFF 3 and TFF 4 differ only near the tip: the stage may be left undetermined (0), never guessed wrong
+    assert all(v.stage in (0, 4) for v in verdicts["flank_fracture_4"])
+    assert all("stage undetermined" in v.summary for v in verdicts["flank_fracture_4"] if v.stage == 0)
     assert all(v.stage == 2 for v in verdicts["interior_fatigue_2"] + verdicts["flank_fracture_2"])
 
 

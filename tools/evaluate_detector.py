@@ -27,14 +27,15 @@ NOISE_DB = (float("inf"), 20.0, 10.0)
 SEEDS = (1, 2, 3)
 DOCS = Path(__file__).resolve().parents[1] / "docs"
 CLASSES = [label(f) for f in ALL_FAULTS]
-PREDICTED = CLASSES + ["undetermined"]
+TYPES = sorted({c.rsplit("_", 1)[0] for c in CLASSES} - {"healthy"})
+PREDICTED = CLASSES + [f"{t}_?" for t in TYPES] + ["undetermined"]
 
 
 def predicted_label(verdict) -> str:
     if verdict.verdict == "healthy":
         return "healthy"
     if verdict.verdict == "fault":
-        return f"{verdict.fault_type}_{verdict.stage}"
+        return f"{verdict.fault_type}_{verdict.stage or '?'}"
     return "undetermined"
 
 
@@ -61,10 +62,11 @@ def rates(rows):
         mine = [r for r in rows if r[0] == cls]
         detected = sum(r[1] != "healthy" for r in mine) / len(mine)
         kind = cls.rsplit("_", 1)[0]
-        typed = sum(r[1] != "undetermined" and r[1] != "healthy" and r[1].rsplit("_", 1)[0] == kind
-                    for r in mine) / len(mine)
-        staged = sum(r[1] == cls for r in mine) / len(mine)
-        out[cls] = (len(mine), detected, typed, staged)
+        typed = [r for r in mine if r[1] not in ("undetermined", "healthy") and r[1].rsplit("_", 1)[0] == kind]
+        staged = sum(r[1] == cls for r in typed)
+        unstaged = sum(r[1] == f"{kind}_?" for r in typed)
+        n = len(mine)
+        out[cls] = (n, detected, len(typed) / n, staged / n, unstaged / n, (len(typed) - staged - unstaged) / n)
     return out
 
 
@@ -78,13 +80,13 @@ def write_report(rows, impact_ratios, seconds):
     for title, subset in [("All noise levels", rows)] + [
             (f"Noise: {'none' if math.isinf(n) else f'{n:g} dB SNR'}", [r for r in rows if r[2] == n])
             for n in NOISE_DB]:
-        lines += [f"## {title}", "", "| class | windows | detected | type right | type and stage right |",
-                  "|---|---|---|---|---|"]
-        for cls, (n, det, typ, stg) in rates(subset).items():
+        lines += [f"## {title}", "", "| class | windows | detected | type right | type and stage right | "
+                  "type right, stage undetermined | type right, stage wrong |", "|---|---|---|---|---|---|---|"]
+        for cls, (n, det, typ, stg, unstaged, wrong) in rates(subset).items():
             if cls == "healthy":
-                lines.append(f"| healthy | {n} | false alarms {det:.1%} | | |")
+                lines.append(f"| healthy | {n} | false alarms {det:.1%} | | | | |")
             else:
-                lines.append(f"| {cls} | {n} | {det:.1%} | {typ:.1%} | {stg:.1%} |")
+                lines.append(f"| {cls} | {n} | {det:.1%} | {typ:.1%} | {stg:.1%} | {unstaged:.1%} | {wrong:.1%} |")
         lines.append("")
     overall = rates(rows)
 
@@ -104,6 +106,10 @@ def write_report(rows, impact_ratios, seconds):
               "both lose contact once per revolution and end it with an impact; what tells them apart is the "
               "entry-transient deficit (medians below): the broken-off root takes no load at its entry, the "
               "interior fracture's tooth enters like a healthy one and breaks off later.",
+              "- Stages: where the evidence names a type but does not separate its stages the detector says so "
+              "(stage 0, 'stage undetermined') rather than guess: "
+              + (", ".join(f"{c} {overall[c][4]:.1%}" for c in CLASSES if c != "healthy" and overall[c][4] > 0.01)
+                 or "no class") + " of windows.",
               "- The healthy false-alarm rate and the stage 2-4 detection rates are in the tables above.", ""]
     clean = [r for r in rows if math.isinf(r[2])]
     lines += ["## The paper's qualitative findings, in these numbers (no noise)", ""]

@@ -7,11 +7,11 @@ rosbag2_bagfile_information:
   files:
   - duration:
       nanoseconds: 3496000000
-    message_count: 2106
+    message_count: 2107
     path: healthy.mcap
     starting_time:
       nanoseconds_since_epoch: 3000000000
-  message_count: 2106
+  message_count: 2107
   relative_file_paths:
   - healthy.mcap
   ros_distro: rosbags
@@ -51,7 +51,7 @@ rosbag2_bagfile_information:
       type: drivetrain_interfaces/msg/WaveformBlock
       type_description_hash: 
         RIHS01_60a2c3e5de0c611adf7ba1c2a6cdcdae29aa7f34b397917bc67ca6196b07b8a1
-  - message_count: 5
+  - message_count: 6
     topic_metadata:
       name: /detector/report
       offered_qos_profiles: []

@@ -15,7 +15,8 @@ uint32 window_sample_count
 # One of the VERDICT_* constants [-].
 string verdict
 
-# Fault type (as in FaultState) and stage when the verdict is "fault"; "" and 0 otherwise [-].
+# Fault type (as in FaultState) and stage when the verdict is "fault"; "" and 0 otherwise. Stage 0 with a
+# fault type: the evidence names the type but does not separate its stages [-].
 string fault_type
 uint8 stage
 

@@ -159,10 +159,10 @@ def entry_transient_deficit(tsa: np.ndarray, teeth: int, window: tuple[float, fl
     pitch. A tooth that carries nothing (TRF 4) takes no load at its entry, so its transient is absent; one
     that carries until it breaks off part-way (TIFF 2) enters like a healthy tooth. Both then lose contact
     until the next tooth enters, and the impact when it takes up the load dominates the signal; the entry is
-    where the two differ most plainly. The faulty tooth's entry is found from that impact (the start of the largest departure
-    from the tooth-periodic pattern): it lies one pitch earlier. The result is the least-squares amplitude of the
-    missing healthy transient in ``window`` (pitches relative to the impact): about 1 when the tooth takes no
-    load at entry, 0 for a healthy entry or when there is no impact.
+    where the two differ most plainly. The faulty tooth's entry is found from that impact (the start of the
+    largest departure from the tooth-periodic pattern): it lies one pitch earlier. The result is the
+    least-squares amplitude of the missing healthy transient in ``window`` (pitches relative to the impact):
+    about 1 when the tooth takes no load at entry, 0 for a healthy entry or when there is no impact.
     """
     per_tooth = tsa.shape[0] // teeth
     pitches = tsa.reshape(teeth, per_tooth)

@@ -7,7 +7,9 @@ the simulator (tools/calibrate_detector.py):
    windows' 99.9th percentile times a margin.
 2. Diagnosis: linear discriminant analysis (one pooled covariance) over the fault classes; the type is the
    one with the largest summed posterior. If that sum is below ``type_confidence`` the answer is "fault, type
-   undetermined": early stages look alike (the paper says so too) and a guess would not help anyone.
+   undetermined": early stages look alike (the paper says so too) and a guess would not help anyone. The
+   stage is the type's most probable one; if it holds less than ``stage_confidence`` of the type's posterior
+   the answer is the type with stage 0, "stage undetermined" (TFF 3 and TFF 4 differ only near the tip).
 
 All features are baseline-free, so a bag that starts faulty is diagnosed as well as a live run.
 """
@@ -62,6 +64,7 @@ class FaultClassifier:
         self.healthy_inverse = np.linalg.inv(np.array(model["healthy_covariance"]))
         self.threshold = float(model["healthy_threshold"])
         self.type_confidence = float(model["type_confidence"])
+        self.stage_confidence = float(model["stage_confidence"])
         self.log_priors = np.log(np.array(model["priors"]))
         # shaft frequencies the calibration covered, with a 10 % margin
         self.shaft_frequency_range = tuple(model.get("shaft_frequency_range_hz", (0.0, float("inf"))))
@@ -101,13 +104,18 @@ class FaultClassifier:
             return Verdict("fault_type_undetermined", "", 0, float(p_type), distance,
                            f"fault; type undetermined ({ranked[0][0]} {ranked[0][1]:.2f}, "
                            f"{ranked[1][0]} {ranked[1][1]:.2f}); {detail}")
-        within = [(name, p) for name, p in zip(self.classes, posterior) if name.startswith(kind)]
-        name, _ = max(within, key=lambda item: item[1])
-        stage = int(name.rsplit("_", 1)[1])
+        stages = sorted(((int(name.rsplit("_", 1)[1]), p / p_type) for name, p in zip(self.classes, posterior)
+                         if name.rsplit("_", 1)[0] == kind), key=lambda item: -item[1])
+        stage, p_stage = stages[0]
+        if p_stage < self.stage_confidence:
+            likely = ", ".join(f"stage {s}: {p:.2f}" for s, p in stages[:2])
+            return Verdict("fault", kind, 0, float(p_type), distance,
+                           f"{kind}, stage undetermined ({likely}); {detail}")
         return Verdict("fault", kind, stage, float(p_type), distance, f"{kind} stage {stage}; {detail}")
 
 
-def fit(vectors: np.ndarray, labels: list[str], type_confidence: float = 0.8, margin: float = 1.2) -> dict:
+def fit(vectors: np.ndarray, labels: list[str], type_confidence: float = 0.8, stage_confidence: float = 0.8,
+        margin: float = 1.2) -> dict:
     """The model from labelled feature vectors (labels "healthy" or "<type>_<stage>")."""
     labels = np.array(labels)
     offset = vectors.mean(axis=0)
@@ -127,5 +135,6 @@ def fit(vectors: np.ndarray, labels: list[str], type_confidence: float = 0.8, ma
         "offset": offset.tolist(), "scale": scale.tolist(), "pooled_covariance": pooled.tolist(),
         "healthy_mean": healthy_mean.tolist(), "healthy_covariance": healthy_cov.tolist(),
         "healthy_threshold": float(np.percentile(distances, 99.9) * margin),
-        "type_confidence": type_confidence, "priors": [1.0 / len(classes)] * len(classes),
+        "type_confidence": type_confidence, "stage_confidence": stage_confidence,
+        "priors": [1.0 / len(classes)] * len(classes),
     }

@@ -78,7 +78,7 @@ def truth_at(index: int, truth: list) -> str:
 
 
 def detected_label(report: dict) -> str:
-    return {"fault": f"{report['fault_type']} {report['stage']}", "healthy": "healthy",
+    return {"fault": f"{report['fault_type']} {report['stage'] or '(stage undetermined)'}", "healthy": "healthy",
             "fault_type_undetermined": "fault, type undetermined",
             "no_data": "no verdict (speed changing)"}.get(report["verdict"], report["verdict"])
 
