@@ -11,7 +11,7 @@ from signatures import OUTPUT_RATE, OperatingPoint, label, record, windows
 from drivetrain_bringup import topics
 from drivetrain_bringup.waveform import Waveform, to_msg
 from drivetrain_interfaces.msg import WaveformBlock
-from fault_detector_node.analysis import analyse_window, entry_transient_deficit, learn_baseline
+from fault_detector_node.analysis import AnalysisSettings, analyse_window, entry_transient_deficit, learn_baseline
 from fault_detector_node.classifier import FaultClassifier
 from gear_sim_node.faults import Fault
 from graph_runner import Collector, fresh_domain, set_parameters, start_node, stop
@@ -93,7 +93,7 @@ def test_entry_transient_deficit_of_a_synthetic_tsa():
                 tsa[9 * per_tooth:10 * per_tooth] = 0.0
             start = 10 * per_tooth + delay
             tsa[start:start + 12] += 40.0 * np.exp(-np.arange(12) / 4.0) * np.sin(np.arange(1, 13))
-            deficit = entry_transient_deficit(tsa, teeth, (-1.1, -0.45))
+            deficit = entry_transient_deficit(tsa, teeth, AnalysisSettings().entry_window)
             assert deficit == pytest.approx(expected, abs=0.05), (delay, present)
 
 
