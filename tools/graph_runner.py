@@ -70,18 +70,24 @@ def stop(proc: subprocess.Popen, timeout: float = 15.0) -> tuple[int, str]:
     return proc.returncode, out
 
 
+def _parameter_tool(args: list[str], domain: int | None) -> dict:
+    run = subprocess.run([sys.executable, str(TOOLS / "set_parameters.py"), *args], capture_output=True,
+                         text=True, timeout=90, env=domain_env(domain))
+    lines = run.stdout.strip().splitlines()
+    if not lines:
+        raise RuntimeError(f"set_parameters.py {' '.join(args)} printed nothing (exit {run.returncode}):\n"
+                           f"{run.stderr}")
+    return json.loads(lines[-1])
+
+
 def set_parameters(node: str, domain: int | None = None, **params) -> dict:
     """Set parameters from a third process (SetParametersAtomically); returns {"successful", "reason"}."""
-    run = subprocess.run([sys.executable, str(TOOLS / "set_parameters.py"), node]
-                         + [f"{k}:={v}" for k, v in params.items()], capture_output=True, text=True, timeout=60,
-                         env=domain_env(domain))
-    return json.loads(run.stdout.strip().splitlines()[-1])
+    return _parameter_tool([node] + [f"{k}:={v}" for k, v in params.items()], domain)
 
 
 def get_parameters(node: str, names, domain: int | None = None) -> dict:
-    run = subprocess.run([sys.executable, str(TOOLS / "set_parameters.py"), "--get", node, *names],
-                         capture_output=True, text=True, timeout=60, env=domain_env(domain))
-    return json.loads(run.stdout.strip().splitlines()[-1])
+    """Parameter values from a third process: {name: value}, or {"error": ...} when the node does not answer."""
+    return _parameter_tool(["--get", node, *names], domain)
 
 
 class Collector:
