@@ -116,21 +116,20 @@ def write_report(rows, impact_ratios, seconds):
     by_class = defaultdict(list)
     for true, _, _, f in clean:
         by_class[true].append(f)
+    area = {}  # phase-portrait area ratio median per complete fracture
     for cls in ("root_fracture_4", "interior_fatigue_2", "flank_fracture_4"):
         fs = by_class[cls]
         extent = dict(sorted(Counter(f.sideband_extent for f in fs).items()))
         exceed = np.mean([f.sidebands_exceed_mesh for f in fs])
         visible = np.median([f.mesh_above_floor_db for f in fs])
         fifth = np.median([min(f.sideband_levels_db[-5], f.sideband_levels_db[5]) for f in fs])
-        area = np.median([f.phase_area_ratio for f in fs])
+        area[cls] = np.median([f.phase_area_ratio for f in fs])
         deficit = np.median([f.entry_transient_deficit for f in fs])
         lines.append(f"- {cls}: sideband extent (highest k with f_m +- j f_r above the floor for all j <= k) "
                      f"{extent}; mesh line {visible:.1f} dB above the floor (median); sidebands exceed it in "
                      f"{exceed:.0%} of windows; f_m +- 5 f_r median "
                      f"{fifth:.1f} dB re the mesh line (the weaker side); phase-portrait area ratio median "
-                     f"{area:.2f}; entry-transient deficit median {deficit:.2f}")
-    area = {cls: np.median([f.phase_area_ratio for f in by_class[cls]])
-            for cls in ("root_fracture_4", "interior_fatigue_2", "flank_fracture_4")}
+                     f"{area[cls]:.2f}; entry-transient deficit median {deficit:.2f}")
     ordered = area["root_fracture_4"] > area["interior_fatigue_2"] > area["flank_fracture_4"]
     verb = "holds" if ordered else "does not hold"
     lines += ["", f"- The paper's phase-portrait order TRF 4 > TIFF 2 > TFF 4 {verb} here "

@@ -237,6 +237,7 @@ def analyse_window(samples: np.ndarray, sample_rate: float, shaft_frequency: flo
     fm = z * fr
     levels = sideband_levels_db(spectrum, fm, fr, orders)
     second = sideband_levels_db(spectrum, 2 * fm, fr, orders) if 2 * fm + orders * fr < sample_rate / 2 else {}
+    mesh_line = spectrum.line(fm)
     local_floor = _local_floor(spectrum, fm, fr, orders)
     floor = local_floor * 10 ** (settings.floor_margin_db / 20)
     extent = 0
@@ -260,11 +261,11 @@ def analyse_window(samples: np.ndarray, sample_rate: float, shaft_frequency: flo
                           settings.phase_cell)
         ratio = area / baseline.phase_area
     features = WindowFeatures(
-        shaft_frequency=fr, shaft_frequency_source=source, mesh_frequency=fm, mesh_level=spectrum.line(fm),
+        shaft_frequency=fr, shaft_frequency_source=source, mesh_frequency=fm, mesh_level=mesh_line,
         second_mesh_level=spectrum.line(2 * fm) if 2 * fm < sample_rate / 2 else float("nan"),
         sideband_levels_db=levels, second_sideband_levels_db=second, sideband_extent=extent,
-        sidebands_exceed_mesh=max(spectrum.line(fm + k * fr) for k in levels) > spectrum.line(fm),
-        mesh_above_floor_db=20.0 * np.log10(spectrum.line(fm) / local_floor),
+        sidebands_exceed_mesh=max(spectrum.line(fm + k * fr) for k in levels) > mesh_line,
+        mesh_above_floor_db=20.0 * np.log10(mesh_line / local_floor),
         inverter_lines=inverter, rms=rms, kurtosis=float(kurtosis(centred, fisher=False)),
         crest_factor=float(np.abs(centred).max() / rms), fm4=fourth_moment_ratio(difference),
         na4=fourth_moment_ratio(residual, baseline.residual_variance if baseline else None),

@@ -56,6 +56,8 @@ class FaultClassifier:
     def __init__(self, model: dict):
         self.model = model
         self.classes = model["classes"]
+        # "<type>_<stage>" split once: (type, stage) of each class
+        self.class_parts = [(name.rsplit("_", 1)[0], int(name.rsplit("_", 1)[1])) for name in self.classes]
         self.means = np.array(model["means"])
         self.scale = np.array(model["scale"])
         self.offset = np.array(model["offset"])
@@ -92,8 +94,7 @@ class FaultClassifier:
         posterior = np.exp(scores - scores.max())
         posterior /= posterior.sum()
         by_type: dict[str, float] = {}
-        for name, p in zip(self.classes, posterior):
-            kind = name.rsplit("_", 1)[0]
+        for (kind, _), p in zip(self.class_parts, posterior):
             by_type[kind] = by_type.get(kind, 0.0) + p
         kind, p_type = max(by_type.items(), key=lambda item: item[1])
         detail = (f"distance {distance:.1f} from healthy; sidebands to +-{features.sideband_extent} f_r, "
@@ -104,8 +105,8 @@ class FaultClassifier:
             return Verdict("fault_type_undetermined", "", 0, float(p_type), distance,
                            f"fault; type undetermined ({ranked[0][0]} {ranked[0][1]:.2f}, "
                            f"{ranked[1][0]} {ranked[1][1]:.2f}); {detail}")
-        stages = sorted(((int(name.rsplit("_", 1)[1]), p / p_type) for name, p in zip(self.classes, posterior)
-                         if name.rsplit("_", 1)[0] == kind), key=lambda item: -item[1])
+        stages = sorted(((stage, p / p_type) for (of, stage), p in zip(self.class_parts, posterior) if of == kind),
+                        key=lambda item: -item[1])
         stage, p_stage = stages[0]
         if p_stage < self.stage_confidence:
             likely = ", ".join(f"stage {s}: {p:.2f}" for s, p in stages[:2])
