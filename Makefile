@@ -3,7 +3,7 @@ SHELL := /bin/bash
 RUN := tools/in_env.sh
 PYTEST_ARGS ?=
 
-.PHONY: setup test demo bench figures lock clean
+.PHONY: setup test demo bench figures calibrate evaluate bags fem-report lock clean
 
 setup:
 	@tools/setup_env.sh
@@ -12,13 +12,26 @@ test: setup
 	@$(RUN) python -m pytest $(PYTEST_ARGS)
 
 demo: setup
-	@$(RUN) python tools/demo.py
+	@$(RUN) python -m drivetrain_lab.demo
 
 bench: setup
 	@for script in bench/*.py; do $(RUN) python "$$script" || exit 1; done
 
 figures: setup
-	@$(RUN) python tools/figures.py --out out/figures
+	@$(RUN) python -m drivetrain_lab.figures --out out/figures
+
+# Long evaluations: scripts with committed reports, not tests.
+calibrate: setup
+	@$(RUN) python -m drivetrain_lab.calibration
+
+evaluate: setup
+	@$(RUN) python -m drivetrain_lab.evaluation
+
+bags: setup
+	@$(RUN) python -m drivetrain_lab.bag_recording
+
+fem-report: setup
+	@$(RUN) python -m drivetrain_lab.fem_report
 
 lock:
 	@tools/setup_env.sh lock

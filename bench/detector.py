@@ -3,39 +3,31 @@
 Prints window_ms: the median over 30 windows of a TRF stage 3 signal, after a warm-up, with a baseline.
 """
 import statistics
-import sys
 import time
-from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tools"))
+import numpy as np
 
-import numpy as np  # noqa: E402
-
-from fault_detector_node.analysis import analyse_window, learn_baseline  # noqa: E402
-from fault_detector_node.classifier import FaultClassifier  # noqa: E402
-from gear_sim_node.accelerometer import Accelerometer  # noqa: E402
-from gear_sim_node.drivetrain import Cosimulation, DrivetrainConfig  # noqa: E402
-from gear_sim_node.faults import Fault  # noqa: E402
-
-RATE = 20000
+from drivetrain_model.cosimulation import Cosimulation
+from drivetrain_model.faults import Fault
+from fault_detector_node.analysis import analyse_window, learn_baseline
+from fault_detector_node.classifier import FaultClassifier
 
 
 def main():
-    config = DrivetrainConfig()
-    sim = Cosimulation(config, Fault("root_fracture", 3))
-    sensor = Accelerometer(config.integration_rate, RATE, 4)
-    sensor.process(sim.advance(700).accelerations)  # 3.5 s: steady
-    out = sim.advance(400)
-    accel = sensor.process(out.accelerations)[:, [1, 3]]
-    fr = float(out.pinion_speed.mean() / (2 * np.pi))
+    sim = Cosimulation(fault=Fault("root_fracture", 3))
+    rate = int(sim.gears.sensor.output_rate)
+    sim.advance(sim.blocks_of(3.5))  # steady
+    out = sim.advance(sim.blocks_of(2.0))
+    accel = out.samples[:, [1, 3]]  # pinion y, gear y
+    fr = float(out.fine.pinion_speed.mean() / (2 * np.pi))
     classifier = FaultClassifier.load()
-    baselines = [learn_baseline([accel[:RATE, c]], RATE, [fr]) for c in range(2)]
+    baselines = [learn_baseline([accel[:rate, c]], rate, [fr]) for c in range(2)]
     times = []
     for i in range(33):
-        start = (i % 3) * RATE // 2
+        start = (i % 3) * rate // 2
         t0 = time.perf_counter()
         for c in range(2):
-            features, _ = analyse_window(accel[start:start + RATE, c], RATE, fr, baseline=baselines[c])
+            features, _ = analyse_window(accel[start:start + rate, c], rate, fr, baseline=baselines[c])
             classifier.classify(features)
         if i >= 3:
             times.append(time.perf_counter() - t0)

@@ -23,9 +23,10 @@ import time
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from gear_sim_node.drivetrain import CoupledDrivetrain, DrivetrainConfig
-from gear_sim_node.gear_dynamics import COUPLED, VY1, drivetrain_derivatives
-from motor_node.inverter import step_voltage
+from drivetrain_model.drivetrain import CoupledDrivetrain
+from drivetrain_model.gear_dynamics import COUPLED, OUT_AY1, VY1, drivetrain_derivatives, gear_parameter_array
+from drivetrain_model.inverter import step_voltage
+from drivetrain_model.parameters import DrivetrainConfig
 
 CONFIG = DrivetrainConfig()
 
@@ -47,13 +48,14 @@ def scipy_reference(drive: CoupledDrivetrain, steps: int):
     """solve_ivp on the same right-hand side, from the same state; returns (wall time, pinion y acceleration)."""
     dt = CONFIG.dt
     y0 = drive.state.copy()
-    theta0, frequency = drive._supply[0], drive._supply[1]
+    theta0, frequency = drive.supply[0], drive.supply[1]
     load = drive.load_torque
     first = drive.step_index
     two_pi = 2.0 * np.pi
     voltage = step_voltage.py_func
     derivatives = drivetrain_derivatives.py_func
-    mp, ip, gp, table = drive._mp, drive._ip, drive._gp, drive.stiffness.stiffness
+    mp, ip, table = drive.motor_array, drive.inverter_array, drive.stiffness.stiffness
+    gp = gear_parameter_array(CONFIG.dynamics, CONFIG.motor, CONFIG.pair)
     aux = np.empty(2)
 
     def rhs(t, y):
@@ -73,20 +75,20 @@ def scipy_reference(drive: CoupledDrivetrain, steps: int):
 
 
 def kernel_run(drive: CoupledDrivetrain, steps: int):
-    state, supply, load, index = drive.state.copy(), drive._supply.copy(), drive._load.copy(), drive.step_index
+    state, supply, load, index = drive.state.copy(), drive.supply.copy(), drive.load.copy(), drive.step_index
     walls = []
     for _ in range(7):
-        drive.state[:], drive._supply[:], drive._load[:], drive.step_index = state, supply, load, index
+        drive.state[:], drive.supply[:], drive.load[:], drive.step_index = state, supply, load, index
         start = time.perf_counter()
         out = drive.advance(steps)
         walls.append(time.perf_counter() - start)
-    return statistics.median(walls), out.data[:, 1]  # OUT_AY1
+    return statistics.median(walls), out.data[:, OUT_AY1]
 
 
 START_SNIPPET = """
 import time
 start = time.perf_counter()
-from gear_sim_node.drivetrain import CoupledDrivetrain
+from drivetrain_model.drivetrain import CoupledDrivetrain
 CoupledDrivetrain().advance(100)
 print(time.perf_counter() - start)
 """

@@ -6,18 +6,14 @@ from the nodes' own accounts (model computation per node; the rest is messaging 
 """
 import os
 import re
-import sys
 import time
-from pathlib import Path
 
 os.environ.setdefault("ROS_DOMAIN_ID", str(10 + os.getpid() % 200))
 os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tools"))
 
-from graph_runner import Collector, start_node, stop  # noqa: E402
+from drivetrain_lab.graph import Collector, start_node, stop  # noqa: E402
 
 SECONDS = 10.0
-RATE = 20000
 
 
 def compute_seconds(log: str) -> float:
@@ -32,11 +28,11 @@ def main():
     try:
         if not collector.wait_for(lambda c: c.accel, 60):
             raise SystemExit("no accelerometer data within 60 s")
-        start_wall, start_index = time.monotonic(), collector.accel[0].next_sample_index
-        if not collector.wait_for(lambda c: c.accel_samples_after() >= SECONDS * RATE, 600):
+        start_wall, start_seconds = time.monotonic(), collector.accel_seconds()
+        if not collector.wait_for(lambda c: c.accel_seconds() >= SECONDS, 600):
             raise SystemExit("the graph stalled")
         wall = time.monotonic() - start_wall
-        simulated = (collector.accel_samples_after() - start_index) / RATE
+        simulated = collector.accel_seconds() - start_seconds
     finally:
         (_, motor_log), (_, gear_log) = stop(motor), stop(gear)
         collector.close()

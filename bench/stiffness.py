@@ -6,9 +6,9 @@ import math
 import statistics
 import time
 
-from gear_sim_node.faults import STAGES, Fault
-from gear_sim_node.geometry import GearPairParameters
-from gear_sim_node.mesh_stiffness import mesh_stiffness
+from drivetrain_model.faults import STAGES, Fault
+from drivetrain_model.geometry import GearPairParameters
+from drivetrain_model.mesh_stiffness import mesh_stiffness
 
 
 def median_build_seconds(fault: Fault, runs: int = 7) -> float:

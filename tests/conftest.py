@@ -9,7 +9,6 @@ import pytest
 
 REPO = Path(__file__).resolve().parents[1]
 HELPERS = Path(__file__).resolve().parent / "helpers"
-sys.path.insert(0, str(REPO / "tools"))  # graph_runner, signatures: shared with the benches and scripts
 
 # Before anything imports rclpy: a domain of our own so that parallel runs (CI, a developer's demo) never
 # see each other, and localhost-only discovery.
@@ -54,7 +53,7 @@ def start_process(*args: str, **kwargs) -> subprocess.Popen:
     return subprocess.Popen(list(args), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, **kwargs)
 
 
-from graph_runner import stop as stop_process  # noqa: E402,F401  (re-exported: SIGINT, then exit code and output)
+from drivetrain_lab.graph import stop as stop_process  # noqa: E402,F401  (re-exported: SIGINT, then exit code and output)
 
 
 PYTHON = sys.executable

@@ -1,4 +1,5 @@
-"""Issue 7: committed bags replay through the detector, open in the usual readers, and damage is handled."""
+"""Committed bags replay through the detector, open in the usual readers, still follow from the physics, and
+damage is handled."""
 import shutil
 import subprocess
 import time
@@ -8,10 +9,12 @@ import numpy as np
 import pytest
 import yaml
 
-from drivetrain_bringup import topics
-from drivetrain_bringup.bag import BagReport, BagWriter, read_messages
+from drivetrain_bags.bag import BagReport, BagWriter, read_messages
+from drivetrain_lab.graph import Collector, executable, fresh_domain, start_node, stop
+from drivetrain_lab.reproduction import difference, read_run, resimulate
+from drivetrain_ros import topics
+from fault_detector_node.labels import FaultLabel, VerdictKind
 from fault_detector_node.replay import replay
-from graph_runner import Collector, executable, fresh_domain, start_node, stop
 
 BAGS = sorted(p for p in (Path(__file__).resolve().parents[1] / "bags").iterdir() if p.is_dir())
 REPLAY = executable("fault_detector_node", "replay_bag")
@@ -25,7 +28,7 @@ def test_the_committed_bags_are_the_issue_s_set_and_small():
         assert sum(f.stat().st_size for f in bag.iterdir()) < 5 * 2**20, bag
 
 
-COMPLETE_FRACTURES = ("root_fracture 4", "flank_fracture 4", "interior_fatigue 2")
+COMPLETE_FRACTURES = (FaultLabel("root_fracture", 4), FaultLabel("flank_fracture", 4), FaultLabel("interior_fatigue", 2))
 
 
 @pytest.mark.parametrize("bag", BAGS, ids=[b.name for b in BAGS])
@@ -39,23 +42,31 @@ def test_replay_verdicts_agree_with_the_bag_s_ground_truth(bag):
             report["window_sample_count"]
         truths = {label for first, label in result.truth if first < end}
         latest = max((f, label) for f, label in result.truth if f < end)
-        if report["verdict"] == "no_data" or latest[0] > start:
+        if report["verdict"] == VerdictKind.NO_DATA or latest[0] > start:
             continue  # the speed is not steady yet, or the window straddles a fault change
         truth = latest[1]
         judged += 1
-        if truth == "healthy" or truth.endswith(" 1"):
+        if truth.healthy or truth.stage == 1:
             # stage 1 is not detectable with these features (docs/detector_evaluation.md)
-            assert report["verdict"] == "healthy", (bag.name, report)
+            assert report["verdict"] == VerdictKind.HEALTHY, (bag.name, report)
         else:
-            assert report["verdict"] in ("fault", "fault_type_undetermined"), (bag.name, report)
-            if report["verdict"] == "fault":  # detected, and never the wrong type
-                assert report["fault_type"] == truth.split()[0], (bag.name, report)
+            assert report["verdict"] in (VerdictKind.FAULT, VerdictKind.UNDETERMINED), (bag.name, report)
+            if report["verdict"] == VerdictKind.FAULT:  # detected, and never the wrong type
+                assert report["fault_type"] == truth.fault_type, (bag.name, report)
             if truth in COMPLETE_FRACTURES:  # these are typed, not left undetermined
-                assert report["verdict"] == "fault", (bag.name, report)
-            if truth == "flank_fracture 2":
+                assert report["verdict"] == VerdictKind.FAULT, (bag.name, report)
+            if truth == FaultLabel("flank_fracture", 2):
                 assert (report["fault_type"], report["stage"]) == ("flank_fracture", 2), report
         assert truths
     assert judged >= 4
+
+
+@pytest.mark.parametrize("bag", BAGS, ids=[b.name for b in BAGS])
+def test_the_physics_still_produces_the_committed_bags_sample_for_sample(bag):
+    """The graph is lock-step and deterministic: the offline co-simulation of a bag's fault schedule gives its
+    accelerometer samples exactly. A change that moves the physics fails here (and must re-record the bags)."""
+    run = read_run(bag)
+    assert difference(run.samples, resimulate(run)) == (0.0, 0.0)
 
 
 def test_accelerometer_stream_in_the_bags_has_no_gap():
@@ -130,7 +141,7 @@ def test_a_recorder_killed_mid_run_leaves_a_bag_that_replays_as_far_as_it_goes(t
     collector = Collector(domain)
     bag = tmp_path / "killed"
     gear = start_node("gear_sim_node", domain)
-    recorder = start_node("drivetrain_bringup", domain, executable_name="recorder", bag=str(bag),
+    recorder = start_node("drivetrain_bags", domain, executable_name="recorder", bag=str(bag),
                           topics=[topics.GEAR_ACCELERATION, topics.MOTOR_SPEED, topics.GEAR_FAULT_STATE])
     motor = None
     try:
@@ -156,7 +167,7 @@ def test_recording_a_60_s_run_loses_nothing(tmp_path):
     domain = fresh_domain()
     bag = tmp_path / "sixty"
     gear = start_node("gear_sim_node", domain)
-    recorder = start_node("drivetrain_bringup", domain, executable_name="recorder", bag=str(bag),
+    recorder = start_node("drivetrain_bags", domain, executable_name="recorder", bag=str(bag),
                           topics=[topics.GEAR_ACCELERATION, topics.GEAR_FAULT_STATE], stop_time=60.0)
     collector = Collector(domain)
     motor = None
@@ -189,15 +200,16 @@ def test_player_publishes_a_bag_back_into_a_live_detector():
     try:
         assert collector.wait_for(lambda c: c.publishers_of(topics.DETECTOR_REPORT) > 0, 30)
         time.sleep(1.0)
-        player = start_node("drivetrain_bringup", domain, executable_name="player", bag=str(bag), rate=4.0)
+        player = start_node("drivetrain_bags", domain, executable_name="player", bag=str(bag), rate=4.0)
         assert player.wait(timeout=60) == 0
-        assert collector.wait_for(lambda c: sum(r.verdict == "fault" for r in reports) >= 3, 30), \
+        assert collector.wait_for(lambda c: sum(r.verdict == VerdictKind.FAULT for r in reports) >= 3, 30), \
             [(r.verdict, r.summary) for r in reports]
     finally:
         code, out = stop(detector)
         player_out = stop(player)[1] if player is not None else ""
         collector.close()
-    assert all((r.fault_type, r.stage) == ("flank_fracture", 2) for r in reports if r.verdict == "fault"), reports
+    assert all((r.fault_type, r.stage) == ("flank_fracture", 2) for r in reports if r.verdict == VerdictKind.FAULT), \
+        reports
     assert reports[0].window_first_sample_index == 3 * 20000  # the bag's own timeline
     assert "played 2107 messages" in player_out and "Traceback" not in out + player_out
 

@@ -1,20 +1,21 @@
-"""Issue 6: the fault detector's analysis (signals only), its classifier, and the node on real DDS."""
+"""The fault detector's analysis (signals only), its classifier, and the node on real DDS."""
 import functools
+import json
 import time
 
 import numpy as np
 import pytest
 from diagnostic_msgs.msg import DiagnosticStatus
 
-from signatures import OUTPUT_RATE, OperatingPoint, label, record, windows
-
-from drivetrain_bringup import topics
-from drivetrain_bringup.waveform import Waveform, to_msg
 from drivetrain_interfaces.msg import WaveformBlock
-from fault_detector_node.analysis import AnalysisSettings, analyse_window, entry_transient_deficit, learn_baseline
-from fault_detector_node.classifier import FaultClassifier
-from gear_sim_node.faults import Fault
-from graph_runner import Collector, fresh_domain, set_parameters, start_node, stop
+from drivetrain_lab.graph import Collector, fresh_domain, set_parameters, start_node, stop
+from drivetrain_lab.signatures import OUTPUT_RATE, OperatingPoint, featurize, label, record
+from drivetrain_model.faults import Fault
+from drivetrain_ros import topics
+from drivetrain_ros.waveform import Waveform, to_msg
+from fault_detector_node.analysis import AnalysisSettings, analyse_window, entry_transient_deficit
+from fault_detector_node.classifier import DEFAULT_MODEL, FaultClassifier, ModelError
+from fault_detector_node.labels import VerdictKind
 
 FAULTS = [Fault(), Fault("root_fracture", 4), Fault("interior_fatigue", 2), Fault("flank_fracture", 4),
           Fault("flank_fracture", 2)]
@@ -22,13 +23,13 @@ FAULTS = [Fault(), Fault("root_fracture", 4), Fault("interior_fatigue", 2), Faul
 
 @functools.lru_cache(maxsize=None)
 def rated_features():
-    """Per class: the features of every 1 s window at the paper's operating point (60 Hz, rated load)."""
-    recordings = record(OperatingPoint(60.0, 1.0), faults=FAULTS, seconds=2.0)
-    healthy = next(r for r in recordings if r.fault == Fault())
-    ws = list(windows(healthy))
-    baseline = learn_baseline([w for w, _ in ws], OUTPUT_RATE, [fr for _, fr in ws])
-    return {label(r.fault): [analyse_window(w, OUTPUT_RATE, fr, baseline=baseline)[0] for w, fr in windows(r)]
-            for r in recordings}
+    """Per class: the features of every judged 1 s window at the paper's operating point (60 Hz, rated load),
+    through the detector's WindowMonitor, with the baseline it learns from the healthy recording."""
+    recordings = record(OperatingPoint(60.0, 1.0), faults=FAULTS, seconds=2.5)
+    by_class = {}
+    for name, features, _ in featurize(recordings, float("inf"), seed=0):
+        by_class.setdefault(str(name), []).append(features)
+    return by_class
 
 
 def test_trf_sidebands_reach_fm_pm_5_fr():
@@ -69,10 +70,10 @@ def test_classifier_verdicts_at_the_rated_point():
     f = rated_features()
     classifier = FaultClassifier.load()
     verdicts = {name: [classifier.classify(w) for w in ws] for name, ws in f.items()}
-    assert all(v.verdict == "healthy" for v in verdicts["healthy"])
+    assert all(v.verdict is VerdictKind.HEALTHY for v in verdicts["healthy"])
     for name, kind in (("root_fracture_4", "root_fracture"), ("interior_fatigue_2", "interior_fatigue"),
                        ("flank_fracture_4", "flank_fracture"), ("flank_fracture_2", "flank_fracture")):
-        assert all(v.verdict == "fault" and v.fault_type == kind for v in verdicts[name]), name
+        assert all(v.verdict is VerdictKind.FAULT and v.fault_type == kind for v in verdicts[name]), name
     assert all(v.stage == 4 for v in verdicts["root_fracture_4"])
     # TFF 3 and TFF 4 differ only near the tip: the stage may be left undetermined (0), never guessed wrong
     assert all(v.stage in (0, 4) for v in verdicts["flank_fracture_4"])
@@ -108,9 +109,10 @@ def test_entry_transient_deficit_tells_trf4_from_tiff2():
 
 def test_shaft_frequency_estimated_from_the_signal_when_there_is_no_speed():
     f = rated_features()["healthy"][0]
-    recordings = record(OperatingPoint(50.0, 0.5), faults=[Fault()], seconds=1.0)
-    w, fr = next(windows(recordings[0]))
-    estimated, _ = analyse_window(w, OUTPUT_RATE, None)
+    healthy = record(OperatingPoint(50.0, 0.5), faults=[Fault()], seconds=1.0)[0]
+    window = slice(0, int(OUTPUT_RATE))
+    fr = float(healthy.speed[window].mean() / (2 * np.pi))
+    estimated, _ = analyse_window(healthy.accel[window], OUTPUT_RATE, None)
     assert estimated.shaft_frequency_source == "signal"
     assert estimated.shaft_frequency == pytest.approx(fr, rel=0.002)
     assert f.shaft_frequency_source == "speed"
@@ -168,7 +170,7 @@ def test_detector_report_follows_a_runtime_fault_change_with_three_nodes():
     time.sleep(1.0)
     motor = start_node("motor_node", domain, real_time_factor=0.0)
     try:
-        assert collector.wait_for(lambda c: sum(r.verdict == "healthy" for r in reports) >= 2, 120), \
+        assert collector.wait_for(lambda c: sum(r.verdict == VerdictKind.HEALTHY for r in reports) >= 2, 120), \
             [(r.verdict, r.summary) for r in reports]
         assert set_parameters("/gear_sim_node", domain, fault_type="flank_fracture", fault_stage=2)["successful"]
         assert collector.wait_for(lambda c: any(f.fault_type == "flank_fracture" for f in c.fault_states), 30)
@@ -176,11 +178,32 @@ def test_detector_report_follows_a_runtime_fault_change_with_three_nodes():
         after = lambda: [r for r in reports if r.window_first_sample_index >= change]  # noqa: E731
         assert collector.wait_for(lambda c: len(after()) >= 3, 120)
         verdicts = [(r.verdict, r.fault_type, r.stage) for r in after()[:3]]
-        assert all(v == ("fault", "flank_fracture", 2) for v in verdicts), verdicts
+        assert all(v == (VerdictKind.FAULT, "flank_fracture", 2) for v in verdicts), verdicts
         before = [r for r in reports if r.window_first_sample_index + r.window_sample_count <= change]
-        assert before and all(r.verdict in ("healthy", "no_data") for r in before)
+        assert before and all(r.verdict in (VerdictKind.HEALTHY, VerdictKind.NO_DATA) for r in before)
     finally:
         results = [stop(p) for p in (motor, gear, detector)]
         collector.close()
     for code, out in results:
         assert code == 0 and "Traceback" not in out, out
+
+
+def test_a_model_fitted_on_other_features_is_refused_on_load(tmp_path):
+    model = json.loads(DEFAULT_MODEL.read_text())
+    model["feature_names"] = model["feature_names"][:-1]
+    path = tmp_path / "old_model.json"
+    path.write_text(json.dumps(model))
+    with pytest.raises(ModelError, match="calibrate it again"):
+        FaultClassifier.load(path)
+    with pytest.raises(ModelError, match="cannot read"):
+        FaultClassifier.load(tmp_path / "missing.json")
+    (tmp_path / "empty.json").write_text("{}")
+    with pytest.raises(ModelError):
+        FaultClassifier.load(tmp_path / "empty.json")
+
+
+def test_the_verdicts_are_the_report_message_s_constants():
+    from drivetrain_interfaces.msg import FaultReport
+
+    constants = {getattr(FaultReport, name) for name in dir(FaultReport) if name.startswith("VERDICT_")}
+    assert {v.value for v in VerdictKind} == constants

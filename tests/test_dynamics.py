@@ -1,4 +1,4 @@
-"""Issue 4: inverter, induction motor and 6-DOF gear pair, against independent numbers and the paper."""
+"""Inverter, induction motor and 6-DOF gear pair, against independent numbers and the paper."""
 import dataclasses
 import functools
 import math
@@ -7,16 +7,18 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
+from drivetrain_model.accelerometer import Accelerometer
+from drivetrain_model.cosimulation import Cosimulation
+from drivetrain_model.drivetrain import CoupledDrivetrain, GearPair
+from drivetrain_model.faults import Fault
+from drivetrain_model.gear_dynamics import TH1, TH2
+from drivetrain_model.induction_motor import MotorModel, ShaftMeasurement
+from drivetrain_model.inverter import phase_peak_voltage
+from drivetrain_model.parameters import DrivetrainConfig, InverterParameters, MotorParameters
 from fault_detector_node.spectrum import amplitude_spectrum
-from gear_sim_node.accelerometer import Accelerometer
-from gear_sim_node.drivetrain import (RATED_MOTOR_TORQUE, CoupledDrivetrain, DrivetrainConfig, GearPair,
-                                      Cosimulation, rated_load_torque)
-from gear_sim_node.faults import Fault
-from gear_sim_node.gear_dynamics import TH1, TH2
-from motor_node.induction_motor import MotorModel, MotorParameters, ShaftMeasurement
-from motor_node.inverter import InverterParameters
 
 CONFIG = DrivetrainConfig()
+RATED_MOTOR_TORQUE = CONFIG.motor.rated_torque
 SINE = dataclasses.replace(CONFIG, inverter=InverterParameters(pwm=False))
 OUTPUT_RATE = 20e3
 Z1, Z2 = CONFIG.pair.pinion.teeth, CONFIG.pair.gear.teeth
@@ -93,7 +95,7 @@ def test_no_load_speed_on_a_sine_supply_is_within_half_a_percent_of_1800_rpm():
 
 
 def test_rated_speed_agrees_with_the_equivalent_circuit():
-    rec = steady_record(SINE, load=rated_load_torque(), settle=2.5, record=0.5, standstill=False)
+    rec = steady_record(SINE, load=CONFIG.rated_load_torque, settle=2.5, record=0.5, standstill=False)
     rpm = rec.shaft_frequency * 60
     expected = equivalent_circuit_speed(RATED_MOTOR_TORQUE)
     print(f"dq model {rpm:.2f} rpm, equivalent circuit {expected:.2f} rpm, nameplate 1760 rpm")
@@ -113,8 +115,8 @@ def test_inverter_fed_torque_carries_fc_pm_3f1_far_above_fc_pm_f1():
 
 def test_phase_voltage_follows_the_v_f_law():
     inverter = InverterParameters()
-    assert inverter.phase_peak_voltage(60.0) == pytest.approx(375.6, abs=0.1)
-    assert inverter.phase_peak_voltage(0.0) == pytest.approx(20 * math.sqrt(2 / 3))
+    assert phase_peak_voltage(inverter, 60.0) == pytest.approx(375.6, abs=0.1)
+    assert phase_peak_voltage(inverter, 0.0) == pytest.approx(20 * math.sqrt(2 / 3))
 
 
 # --- start-up and the gear pair ------------------------------------------------------------------------
@@ -122,7 +124,7 @@ def test_startup_settles_with_force_balance_and_the_tooth_ratio():
     rec = rated_pwm()[0]
     speed = rec.fine.pinion_speed
     assert speed.std() / speed.mean() < 2e-3  # settled: only the mesh ripple is left
-    assert rec.fine.mesh_force.mean() * CONFIG.pair.gear.base_radius == pytest.approx(rated_load_torque(), rel=0.01)
+    assert rec.fine.mesh_force.mean() * CONFIG.pair.gear.base_radius == pytest.approx(CONFIG.rated_load_torque, rel=0.01)
     assert -rec.gear_turn / rec.pinion_turn == pytest.approx(Z1 / Z2, rel=1e-6)
 
 
@@ -210,7 +212,7 @@ def test_accelerometer_filter_rejects_what_would_alias():
 def test_cosimulation_in_5ms_blocks_matches_the_coupled_reference():
     rate = CONFIG.integration_rate
     settle, record = int(3.5 * rate), int(1.0 * rate)
-    co = Cosimulation(CONFIG, block_steps=500).advance((settle + record) // 500)
+    co = Cosimulation(CONFIG, block_steps=500).advance((settle + record) // 500).fine
     ref = CoupledDrivetrain(CONFIG).advance(settle + record)
     results = []
     for run in (co, ref):

@@ -1,4 +1,4 @@
-"""Issue 5: motor_node and gear_sim_node as real processes on Fast DDS, with runtime fault parameters."""
+"""motor_node and gear_sim_node as real processes on Fast DDS, with runtime fault parameters."""
 import math
 import time
 
@@ -6,15 +6,16 @@ import numpy as np
 import pytest
 from diagnostic_msgs.msg import DiagnosticStatus
 
+from drivetrain_lab.graph import Collector, fresh_domain, set_parameters, start_node, stop
+from drivetrain_lab.reproduction import RecordedRun, resimulate
+from drivetrain_model.faults import Fault
+from drivetrain_model.parameters import DrivetrainConfig, SensorParameters
+from drivetrain_ros import topics
 from fault_detector_node.analysis import sideband_levels_db
 from fault_detector_node.spectrum import amplitude_spectrum
-from gear_sim_node.accelerometer import Accelerometer
-from gear_sim_node.drivetrain import CoupledDrivetrain, DrivetrainConfig
-from drivetrain_bringup import topics
-from graph_runner import Collector, fresh_domain, set_parameters, start_node, stop
 
-RATE = 20000
-Z1 = 21
+RATE = int(SensorParameters().output_rate)
+Z1 = DrivetrainConfig().pair.pinion.teeth
 
 
 def stream(blocks) -> np.ndarray:
@@ -79,16 +80,6 @@ def graph():
         assert "Traceback" not in out, out
 
 
-class TestOneRunningGraph:
-    """Two tests on one graph; it stops when they are done (it runs as fast as it can meanwhile)."""
-
-    def test_runtime_fault_change_changes_the_sidebands_from_the_reported_sample(self, graph):
-        runtime_fault_change(graph)
-
-    def test_impossible_parameters_are_refused_with_the_reason_and_publishing_goes_on(self, graph):
-        impossible_parameters(graph)
-
-
 def runtime_fault_change(graph):
     graph.until_samples(5 * RATE)
     result = graph.set_gear_parameters(fault_type="root_fracture", fault_stage=4)
@@ -130,35 +121,45 @@ def impossible_parameters(graph):
     assert graph.gear.poll() is None and graph.motor.poll() is None
 
 
-def run_once(seconds, **gear):
-    g = Graph(gear=gear)
+def offline_equivalent(collector, sensor=SensorParameters()) -> tuple[np.ndarray, np.ndarray]:
+    """The graph's accelerometer stream so far and what the offline co-simulation gives for the same run (the
+    fault schedule the graph announced on gear/fault_state)."""
+    with collector.lock:
+        graph = stream(list(collector.accel))
+        schedule = sorted((f.first_sample_index, Fault(f.fault_type, f.stage)) for f in collector.fault_states)
+    run = RecordedRun(0, graph, RATE, schedule)
+    return graph, resimulate(run, sensor)
+
+
+class TestOneRunningGraph:
+    """Three tests on one graph; it stops when they are done (it runs as fast as it can meanwhile)."""
+
+    def test_runtime_fault_change_changes_the_sidebands_from_the_reported_sample(self, graph):
+        runtime_fault_change(graph)
+
+    def test_impossible_parameters_are_refused_with_the_reason_and_publishing_goes_on(self, graph):
+        impossible_parameters(graph)
+
+    def test_the_graph_gives_the_offline_cosimulation_s_samples_healthy_and_after_the_change(self, graph):
+        graph_samples, offline = offline_equivalent(graph.collector)
+        assert len({f.fault_type for f in graph.collector.fault_states}) == 2  # healthy, then TRF 4
+        assert graph_samples.shape[0] > 7 * RATE
+        np.testing.assert_array_equal(graph_samples, offline)
+
+
+def test_a_noisy_run_with_a_runtime_change_equals_the_offline_cosimulation_sample_for_sample():
+    """Lock-step and seeded: the same samples, bit for bit, as the offline run of the same schedule."""
+    sensor = SensorParameters(noise_std=0.5, seed=3)
+    g = Graph(gear={"noise_std": sensor.noise_std, "random_seed": sensor.seed})
     try:
-        g.until_samples(int(seconds * RATE))
-        with g.collector.lock:
-            accel = stream(list(g.collector.accel))[:int(seconds * RATE)]
-            fr = shaft_frequency(g.collector, seconds - 1.0, seconds)
+        g.until_samples(2 * RATE)
+        assert g.set_gear_parameters(fault_type="flank_fracture", fault_stage=2)["successful"]
+        assert g.collector.wait_for(lambda c: len(c.fault_states) == 2, 30)
+        g.until_samples(g.collector.fault_states[-1].first_sample_index + RATE)
+        graph_samples, offline = offline_equivalent(g.collector, sensor)
     finally:
         g.close()
-    return accel, fr
-
-
-def test_same_seed_gives_identical_streams_that_match_the_coupled_reference():
-    seconds = 4.5
-    first, fr = run_once(seconds, noise_std=0.5, random_seed=3)
-    second, _ = run_once(seconds, noise_std=0.5, random_seed=3)
-    np.testing.assert_array_equal(first, second)
-
-    config = DrivetrainConfig()
-    reference = CoupledDrivetrain(config).advance(int(seconds * config.integration_rate))
-    ref_accel = Accelerometer(config.integration_rate, RATE, 4).process(reference.accelerations)
-    ref_fr = reference.pinion_speed[-int(config.integration_rate):].mean() / (2 * math.pi)
-    assert fr == pytest.approx(ref_fr, rel=0.005)
-    last = slice(-RATE, None)
-    graph_spec = amplitude_spectrum(first[last, 1], RATE, window="hann")
-    ref_spec = amplitude_spectrum(ref_accel[last, 1], RATE, window="hann")
-    for h in (1, 2):
-        assert graph_spec.peak_frequency(h * Z1 * fr, 3) == ref_spec.peak_frequency(h * Z1 * ref_fr, 3)
-    assert first[last, 1].std() == pytest.approx(ref_accel[last, 1].std(), rel=0.05)
+    np.testing.assert_array_equal(graph_samples, offline)
 
 
 def test_killing_the_motor_is_reported_and_a_restarted_motor_restarts_the_run():

@@ -6,7 +6,7 @@ import pytest
 import yaml
 from ament_index_python.packages import get_package_share_directory
 
-from graph_runner import fresh_domain, get_parameters, start_node, stop
+from drivetrain_lab.graph import fresh_domain, get_parameters, start_node, stop
 
 SHARE = get_package_share_directory("drivetrain_bringup")
 CONFIG = os.path.join(SHARE, "config", "drivetrain.yaml")

@@ -5,10 +5,10 @@ import math
 import numpy as np
 import pytest
 
-from gear_sim_node.faults import (STAGES, Fault, FaultType, FlankFractureGeometry, InteriorFatigueGeometry,
+from drivetrain_model.faults import (STAGES, Fault, FaultType, FlankFractureGeometry, InteriorFatigueGeometry,
                                   flank_fracture_points)
-from gear_sim_node.geometry import GearPairParameters, GearParameters, MeshGeometry
-from gear_sim_node.mesh_stiffness import PairStiffnessModel, iso6336_single_stiffness, mesh_stiffness
+from drivetrain_model.geometry import GearPairParameters, GearParameters, MeshGeometry
+from drivetrain_model.mesh_stiffness import PairStiffnessModel, iso6336_single_stiffness, mesh_stiffness
 
 PAIR = GearPairParameters()
 MESH = MeshGeometry(PAIR)

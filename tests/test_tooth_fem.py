@@ -10,11 +10,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from gear_sim_node.faults import Fault, FaultType
-from gear_sim_node.geometry import GearPairParameters
-from gear_sim_node.tooth_fem import FemSettings, ToothFEM, build_mesh, compare_with_pem, path_positions
+from drivetrain_model.faults import Fault, FaultType
+from drivetrain_model.geometry import GearPairParameters
+from drivetrain_model.tooth_fem import FemSettings, ToothFEM, build_mesh, compare_with_pem, path_positions
 
-from fem_stiffness_report import name as report_name  # tools/ (conftest): the committed table's keys
 
 REPORT = Path(__file__).resolve().parents[1] / "docs" / "stiffness_fem.json"
 PAIR = GearPairParameters()
@@ -57,7 +56,7 @@ def test_mesh_convergence_under_one_percent(fault):
 @pytest.mark.parametrize("fault", [Fault(), Fault(FaultType.ROOT_FRACTURE, 2), Fault(FaultType.FLANK_FRACTURE, 3),
                                    Fault(FaultType.INTERIOR_FATIGUE, 2)], ids=lambda f: f"{f.type.value}_{f.stage}")
 def test_coarse_run_reproduces_the_committed_table(report, coarse_healthy, fault):
-    key = report_name(fault)
+    key = fault.abbreviation  # the committed table's keys
     index = np.array(report["table_index"])[[1, 4, 6]]
     s = np.array(report["positions_m"])[index]
     comparison = compare_with_pem(PAIR, fault, s, COARSE, coarse_healthy)

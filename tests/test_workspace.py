@@ -1,4 +1,4 @@
-"""Issue 2: the workspace is a real ROS 2 Jazzy workspace; DDS carries our messages across processes."""
+"""The workspace is a real ROS 2 Jazzy workspace; DDS carries our messages across processes."""
 import os
 import re
 import subprocess
@@ -15,7 +15,7 @@ EXECUTABLES = {"motor_node": "motor_node", "gear_sim_node": "gear_sim_node",
 
 def test_waveform_blocks_cross_processes_on_fast_dds(ros_node):
     import rclpy
-    from drivetrain_bringup.waveform import from_msg
+    from drivetrain_ros.waveform import from_msg
     from drivetrain_interfaces.msg import WaveformBlock
     from helpers.waveform_talker import BLOCK, RATE, expected_samples
 
@@ -33,7 +33,7 @@ def test_waveform_blocks_cross_processes_on_fast_dds(ros_node):
     assert code == 0, out
     assert "talker published" in out
 
-    blocks = [from_msg(m, expected_channels=2) for m in received]
+    blocks = [from_msg(m, expected_names=("sine", "index")) for m in received]
     firsts = [b.first_sample_index for b in blocks]
     # Reliable delivery once matched: the indices that arrived after the first are consecutive.
     assert np.all(np.diff(firsts) == BLOCK), firsts

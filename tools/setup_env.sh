@@ -62,9 +62,6 @@ if [ ! -f "$WS/install/setup.bash" ] || [ "$(cat "$WS/.build-key" 2>/dev/null)" 
             --cmake-args -DPython3_EXECUTABLE="$VENV/bin/python" -DBUILD_TESTING=OFF \
             >"$WS/colcon-build.log" 2>&1 || { tail -n 60 "$WS/colcon-build.log" >&2; say "colcon build failed (full log: ros2_ws/colcon-build.log)"; exit 1; }
     )
-    # numba invalidates a cached kernel only when its own file changes, not when a jitted function it calls
-    # (in another module) does: a stale kernel would run old physics. New sources, new cache.
-    rm -rf "$ROOT/.numba_cache"
     echo "$ws_key" >"$WS/.build-key"
     say "workspace built"
 fi

@@ -3,22 +3,16 @@
 <package format="3">
   <name>drivetrain_bringup</name>
   <version>0.1.0</version>
-  <description>Shared ROS adapters of drivetrain-twin (waveform messages, node start-up), the launch file and the bag tools.</description>
+  <description>Launch file and parameter configuration of the drivetrain graph.</description>
   <maintainer email="maintainers@drivetrain-twin.dev">drivetrain-twin maintainers</maintainer>
   <license>Apache-2.0</license>
 
-  <exec_depend>rclpy</exec_depend>
-  <exec_depend>std_msgs</exec_depend>
-  <exec_depend>diagnostic_msgs</exec_depend>
-  <exec_depend>rcl_interfaces</exec_depend>
-  <exec_depend>drivetrain_interfaces</exec_depend>
-  <exec_depend>python3-numpy</exec_depend>
-
+  <exec_depend>ament_index_python</exec_depend>
   <exec_depend>launch</exec_depend>
   <exec_depend>launch_ros</exec_depend>
-  <exec_depend>python3-yaml</exec_depend>
-
-  <test_depend>python3-pytest</test_depend>
+  <exec_depend>motor_node</exec_depend>
+  <exec_depend>gear_sim_node</exec_depend>
+  <exec_depend>fault_detector_node</exec_depend>
 
   <export>
     <build_type>ament_python</build_type>

@@ -1,13 +1,13 @@
 import glob
 
-from setuptools import find_packages, setup
+from setuptools import setup
 
 package_name = "drivetrain_bringup"
 
 setup(
     name=package_name,
     version="0.1.0",
-    packages=find_packages(exclude=["test"]),
+    packages=[],
     data_files=[
         ("share/ament_index/resource_index/packages", ["resource/" + package_name]),
         ("share/" + package_name, ["package.xml"]),
@@ -18,8 +18,6 @@ setup(
     zip_safe=True,
     maintainer="drivetrain-twin maintainers",
     maintainer_email="maintainers@drivetrain-twin.dev",
-    description="Shared ROS adapters of drivetrain-twin, the launch file and the bag tools.",
+    description="Launch file and parameter configuration of the drivetrain graph.",
     license="Apache-2.0",
-    entry_points={"console_scripts": ["recorder = drivetrain_bringup.recorder:main",
-                                      "player = drivetrain_bringup.player:main"]},
 )

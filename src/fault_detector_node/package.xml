@@ -3,16 +3,14 @@
 <package format="3">
   <name>fault_detector_node</name>
   <version>0.1.0</version>
-  <description>Sideband and phase-space gear fault diagnostics on accelerometer streams.</description>
+  <description>Sideband and phase-space gear fault diagnostics on accelerometer streams, live and on recorded bags.</description>
   <maintainer email="maintainers@drivetrain-twin.dev">drivetrain-twin maintainers</maintainer>
   <license>Apache-2.0</license>
 
   <exec_depend>rclpy</exec_depend>
-  <exec_depend>std_msgs</exec_depend>
-  <exec_depend>diagnostic_msgs</exec_depend>
-  <exec_depend>rcl_interfaces</exec_depend>
   <exec_depend>drivetrain_interfaces</exec_depend>
-  <exec_depend>drivetrain_bringup</exec_depend>
+  <exec_depend>drivetrain_ros</exec_depend>
+  <exec_depend>drivetrain_bags</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-scipy</exec_depend>
 

@@ -11,12 +11,10 @@ setup(
         ("share/" + package_name, ["package.xml"]),
     ],
     install_requires=["setuptools"],
-    # The finite-element stiffness check (gear_sim_node.tooth_fem); the node does not need it.
-    extras_require={"fem": ["gmsh", "scikit-fem"]},
     zip_safe=True,
     maintainer="drivetrain-twin maintainers",
     maintainer_email="maintainers@drivetrain-twin.dev",
-    description="6-DOF spur gear pair with time-varying mesh stiffness and tooth faults (TRF, TFF, TIFF), published as accelerometer streams.",
+    description="ROS 2 node of the 6-DOF spur gear pair with time-varying mesh stiffness and tooth faults (TRF, TFF, TIFF), published as accelerometer streams.",
     license="Apache-2.0",
     entry_points={"console_scripts": ["gear_sim_node = gear_sim_node.node:main"]},
 )

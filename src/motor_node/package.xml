@@ -3,20 +3,17 @@
 <package format="3">
   <name>motor_node</name>
   <version>0.1.0</version>
-  <description>SPWM V/f inverter and dq induction motor model, published as torque and speed streams.</description>
+  <description>ROS 2 node of the SPWM V/f inverter and dq induction motor, published as torque and speed streams.</description>
   <maintainer email="maintainers@drivetrain-twin.dev">drivetrain-twin maintainers</maintainer>
   <license>Apache-2.0</license>
 
   <exec_depend>rclpy</exec_depend>
-  <exec_depend>std_msgs</exec_depend>
-  <exec_depend>sensor_msgs</exec_depend>
-  <exec_depend>diagnostic_msgs</exec_depend>
-  <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>rcl_interfaces</exec_depend>
+  <exec_depend>rosgraph_msgs</exec_depend>
+  <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>drivetrain_interfaces</exec_depend>
-  <exec_depend>drivetrain_bringup</exec_depend>
-  <exec_depend>python3-numpy</exec_depend>
-  <exec_depend>python3-numba</exec_depend>
+  <exec_depend>drivetrain_model</exec_depend>
+  <exec_depend>drivetrain_ros</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
 

@@ -10,7 +10,7 @@ import rclpy
 from rclpy.executors import ExternalShutdownException
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 
-from drivetrain_bringup.waveform import Waveform, to_msg
+from drivetrain_ros.waveform import Waveform, to_msg
 from drivetrain_interfaces.msg import WaveformBlock
 
 BLOCK = 256

@@ -18,7 +18,7 @@ gearbox diagnostics and prognostics", 2000):
 """
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.stats import kurtosis
@@ -58,11 +58,12 @@ class Baseline:
     residual_variance: float
     windows: int
 
-    def to_dict(self) -> dict:
-        return asdict(self)
-
     @classmethod
     def from_dict(cls, data: dict) -> "Baseline":
+        """ValueError names what is missing or wrong."""
+        missing = [k for k in cls.__dataclass_fields__ if not isinstance(data, dict) or k not in data]
+        if missing:
+            raise ValueError(f"a baseline needs {', '.join(cls.__dataclass_fields__)}; missing {', '.join(missing)}")
         return cls(**{k: float(data[k]) if k != "windows" else int(data[k]) for k in cls.__dataclass_fields__})
 
 

@@ -1,7 +1,7 @@
 """Fault classifier on window features: detection, then type and stage, or "type undetermined".
 
-Two steps, both fitted by ``fit`` on labelled feature vectors that the calibration script generates with
-the simulator (tools/calibrate_detector.py):
+Two steps, both fitted by ``fit`` on labelled feature vectors that the calibration generates with the simulator
+(``drivetrain_lab.calibration``):
 1. Detection: the Mahalanobis distance of a window's features from the healthy class (its own mean and
    covariance). A window is faulty when the distance exceeds the threshold, set at the healthy calibration
    windows' 99.9th percentile times a margin.
@@ -22,6 +22,7 @@ from pathlib import Path
 import numpy as np
 
 from .analysis import WindowFeatures
+from .labels import FaultLabel, VerdictKind
 
 FEATURE_NAMES = ("mean_sideband_db", "max_sideband_db", "sideband_extent", "log_kurtosis", "log_crest_factor",
                  "log_fm4", "mesh_to_second_mesh_db", "second_mesh_sideband_db", "entry_transient_deficit")
@@ -42,11 +43,15 @@ def feature_vector(f: WindowFeatures) -> np.ndarray:
                      f.entry_transient_deficit])
 
 
+class ModelError(ValueError):
+    """A classifier model file that cannot be used; the text says why."""
+
+
 @dataclass(frozen=True)
 class Verdict:
-    verdict: str  # "healthy", "fault", "fault_type_undetermined"
-    fault_type: str  # "" unless verdict == "fault"
-    stage: int  # 0 unless verdict == "fault"
+    verdict: VerdictKind
+    fault_type: str  # "" unless verdict is FAULT
+    stage: int  # 0 unless verdict is FAULT; 0 with a fault type: stage undetermined
     confidence: float  # [0, 1]
     healthy_distance: float  # Mahalanobis distance from the healthy class
     summary: str
@@ -54,10 +59,11 @@ class Verdict:
 
 class FaultClassifier:
     def __init__(self, model: dict):
+        if list(model.get("feature_names", ())) != list(FEATURE_NAMES):
+            raise ModelError(f"the model was fitted on the features {model.get('feature_names')}, this detector "
+                             f"computes {list(FEATURE_NAMES)}: calibrate it again")
         self.model = model
-        self.classes = model["classes"]
-        # "<type>_<stage>" split once: (type, stage) of each class
-        self.class_parts = [(name.rsplit("_", 1)[0], int(name.rsplit("_", 1)[1])) for name in self.classes]
+        self.classes = [FaultLabel.parse(name) for name in model["classes"]]
         self.means = np.array(model["means"])
         self.scale = np.array(model["scale"])
         self.offset = np.array(model["offset"])
@@ -73,8 +79,19 @@ class FaultClassifier:
 
     @classmethod
     def load(cls, path: str | Path = DEFAULT_MODEL) -> "FaultClassifier":
-        with open(path) as handle:
-            return cls(json.load(handle))
+        """The model stored at ``path``; ModelError says in one line why it cannot be used."""
+        try:
+            with open(path) as handle:
+                return cls(json.load(handle))
+        except OSError as error:
+            raise ModelError(f"cannot read the classifier model {path}: {error.strerror}") from None
+        except json.JSONDecodeError as error:
+            raise ModelError(f"the classifier model {path} is not JSON: {error}") from None
+        except (KeyError, TypeError, ValueError, np.linalg.LinAlgError) as error:
+            if isinstance(error, ModelError):
+                raise ModelError(f"{path}: {error}") from None
+            raise ModelError(f"the classifier model {path} is incomplete or malformed ({type(error).__name__}: "
+                             f"{error})") from None
 
     def _standardise(self, x: np.ndarray) -> np.ndarray:
         return (x - self.offset) / self.scale
@@ -87,47 +104,47 @@ class FaultClassifier:
         x = feature_vector(features)
         distance = self.healthy_distance(x)
         if distance <= self.threshold:
-            return Verdict("healthy", "", 0, float(min(1.0, 1.0 - distance / (2 * self.threshold))), distance,
+            return Verdict(VerdictKind.HEALTHY, "", 0, float(min(1.0, 1.0 - distance / (2 * self.threshold))), distance,
                            f"features within the healthy range (distance {distance:.1f} <= {self.threshold:.1f})")
         z = self._standardise(x)
         scores = np.array([-0.5 * (z - m) @ self.pooled_inverse @ (z - m) for m in self.means]) + self.log_priors
         posterior = np.exp(scores - scores.max())
         posterior /= posterior.sum()
         by_type: dict[str, float] = {}
-        for (kind, _), p in zip(self.class_parts, posterior):
-            by_type[kind] = by_type.get(kind, 0.0) + p
+        for label, p in zip(self.classes, posterior):
+            by_type[label.fault_type] = by_type.get(label.fault_type, 0.0) + p
         kind, p_type = max(by_type.items(), key=lambda item: item[1])
         detail = (f"distance {distance:.1f} from healthy; sidebands to +-{features.sideband_extent} f_r, "
                   f"max {features.max_sideband_db:.1f} dB re mesh, FM4 {features.fm4:.1f}, "
                   f"entry-transient deficit {features.entry_transient_deficit:.2f}")
         if p_type < self.type_confidence:
             ranked = sorted(by_type.items(), key=lambda item: -item[1])[:2]
-            return Verdict("fault_type_undetermined", "", 0, float(p_type), distance,
+            return Verdict(VerdictKind.UNDETERMINED, "", 0, float(p_type), distance,
                            f"fault; type undetermined ({ranked[0][0]} {ranked[0][1]:.2f}, "
                            f"{ranked[1][0]} {ranked[1][1]:.2f}); {detail}")
-        stages = sorted(((stage, p / p_type) for (of, stage), p in zip(self.class_parts, posterior) if of == kind),
-                        key=lambda item: -item[1])
+        stages = sorted(((label.stage, p / p_type) for label, p in zip(self.classes, posterior)
+                         if label.fault_type == kind), key=lambda item: -item[1])
         stage, p_stage = stages[0]
         if p_stage < self.stage_confidence:
             likely = ", ".join(f"stage {s}: {p:.2f}" for s, p in stages[:2])
-            return Verdict("fault", kind, 0, float(p_type), distance,
+            return Verdict(VerdictKind.FAULT, kind, 0, float(p_type), distance,
                            f"{kind}, stage undetermined ({likely}); {detail}")
-        return Verdict("fault", kind, stage, float(p_type), distance, f"{kind} stage {stage}; {detail}")
+        return Verdict(VerdictKind.FAULT, kind, stage, float(p_type), distance, f"{kind} stage {stage}; {detail}")
 
 
-def fit(vectors: np.ndarray, labels: list[str], type_confidence: float = 0.8, stage_confidence: float = 0.8,
+def fit(vectors: np.ndarray, labels: list[FaultLabel], type_confidence: float = 0.8, stage_confidence: float = 0.8,
         margin: float = 1.2) -> dict:
-    """The model from labelled feature vectors (labels "healthy" or "<type>_<stage>")."""
-    labels = np.array(labels)
+    """The model from labelled feature vectors."""
+    labels = np.array([str(label) for label in labels])
     offset = vectors.mean(axis=0)
     scale = vectors.std(axis=0) + 1e-9
     z = (vectors - offset) / scale
-    healthy = z[labels == "healthy"][:, :DETECTION_FEATURES]
+    healthy = z[labels == str(FaultLabel())][:, :DETECTION_FEATURES]
     healthy_mean = healthy.mean(axis=0)
     healthy_cov = np.cov(healthy, rowvar=False) + 1e-6 * np.eye(DETECTION_FEATURES)
     inverse = np.linalg.inv(healthy_cov)
     distances = np.sqrt(np.einsum("ij,jk,ik->i", healthy - healthy_mean, inverse, healthy - healthy_mean))
-    classes = sorted(set(labels) - {"healthy"})
+    classes = sorted(set(labels) - {str(FaultLabel())})
     means = np.array([z[labels == c].mean(axis=0) for c in classes])
     residuals = np.concatenate([z[labels == c] - m for c, m in zip(classes, means)])
     pooled = np.cov(residuals, rowvar=False) + 1e-6 * np.eye(z.shape[1])

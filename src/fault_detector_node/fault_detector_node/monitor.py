@@ -1,7 +1,9 @@
-"""Stream-to-window logic shared by the live node and the offline bag replay (no rclpy here).
+"""Stream-to-window logic shared by the live node, the offline bag replay and the calibration (no rclpy here).
 
-Collects validated blocks of one stream, notices gaps and rate changes, cuts overlapping windows, learns the
-baseline from the first windows, and classifies the rest.
+Collects validated blocks of one stream, notices gaps and rate changes, cuts overlapping windows, computes
+their features, learns the baseline from the first steady windows that look healthy, and classifies them.
+Without a classifier (calibration, which fits one) every window's features are reported with no verdict, and
+the baseline is learned from the first steady windows: the caller declares the stream's start healthy.
 """
 from __future__ import annotations
 
@@ -12,6 +14,7 @@ import numpy as np
 
 from .analysis import AnalysisSettings, Baseline, WindowFeatures, analyse_window, learn_baseline
 from .classifier import FaultClassifier, Verdict
+from .labels import VerdictKind
 
 
 class SpeedHistory:
@@ -45,9 +48,10 @@ STEADY = 0.01  # relative change of the shaft frequency between windows below wh
 @dataclass
 class MonitorEvent:
     problem: str = ""  # what went wrong with the stream, if anything
-    report: Optional[tuple[WindowFeatures, Verdict]] = None
+    report: Optional[tuple[WindowFeatures, Optional[Verdict]]] = None  # no verdict without a classifier
     window_start: int = 0
     window_samples: int = 0
+    unjudged: str = ""  # why the window cannot be judged (the speed is changing, ...); "" when it can
 
 
 def report_fields(event: MonitorEvent) -> dict:
@@ -57,7 +61,7 @@ def report_fields(event: MonitorEvent) -> dict:
     orders = sorted(features.sideband_levels_db)
     return {
         "window_first_sample_index": event.window_start, "window_sample_count": event.window_samples,
-        "verdict": verdict.verdict, "fault_type": verdict.fault_type, "stage": verdict.stage,
+        "verdict": verdict.verdict.value, "fault_type": verdict.fault_type, "stage": verdict.stage,
         "confidence": verdict.confidence, "shaft_frequency": features.shaft_frequency,
         "mesh_frequency": features.mesh_frequency, "sideband_orders": orders,
         "sideband_levels_db": [features.sideband_levels_db[k] for k in orders],
@@ -69,7 +73,7 @@ def report_fields(event: MonitorEvent) -> dict:
 
 class WindowMonitor:
     def __init__(self, window: float, overlap: float, channel: str, settings: AnalysisSettings,
-                 classifier: FaultClassifier, baseline: Baseline | None = None, baseline_windows: int = 3):
+                 classifier: FaultClassifier | None, baseline: Baseline | None = None, baseline_windows: int = 3):
         self.window, self.overlap, self.channel = window, overlap, channel
         self.settings, self.classifier = settings, classifier
         self.baseline, self.baseline_windows = baseline, baseline_windows
@@ -121,20 +125,24 @@ class WindowMonitor:
     def _analyse(self, samples: np.ndarray, start: int, n: int, fr: float | None) -> MonitorEvent:
         features, _ = analyse_window(samples, self.rate, fr, self.settings, self.baseline)
         previous, self._last_fr = self._last_fr, features.shaft_frequency
-        low, high = self.classifier.shaft_frequency_range
         steady = previous is not None and abs(features.shaft_frequency - previous) < STEADY * previous
-        if not steady or not low <= features.shaft_frequency <= high:
-            why = ("the speed is changing" if not steady else
-                   f"shaft frequency {features.shaft_frequency:.1f} Hz outside the calibrated "
-                   f"{low:.1f}-{high:.1f} Hz")
-            return MonitorEvent(report=(features, Verdict("no_data", "", 0, 0.0, float("nan"),
-                                                          f"no verdict: {why}")),
-                                window_start=start, window_samples=n)
-        verdict = self.classifier.classify(features)
-        if self.baseline is None and verdict.verdict == "healthy" and len(self._learning) < self.baseline_windows:
+        why = "" if steady else "the speed is changing"
+        if steady and self.classifier is not None:
+            low, high = self.classifier.shaft_frequency_range
+            if not low <= features.shaft_frequency <= high:
+                why = (f"shaft frequency {features.shaft_frequency:.1f} Hz outside the calibrated "
+                       f"{low:.1f}-{high:.1f} Hz")
+        if self.classifier is None:
+            verdict = None
+        elif why:
+            verdict = Verdict(VerdictKind.NO_DATA, "", 0, 0.0, float("nan"), f"no verdict: {why}")
+        else:
+            verdict = self.classifier.classify(features)
+        looks_healthy = verdict is None or verdict.verdict is VerdictKind.HEALTHY
+        if self.baseline is None and not why and looks_healthy and len(self._learning) < self.baseline_windows:
             # the phase-portrait and NA4 baseline: the first steady windows that look healthy
             self._learning.append((samples.copy(), fr))
             if len(self._learning) == self.baseline_windows:
                 self.baseline = learn_baseline([s for s, _ in self._learning], self.rate,
                                                [f for _, f in self._learning], self.settings)
-        return MonitorEvent(report=(features, verdict), window_start=start, window_samples=n)
+        return MonitorEvent(report=(features, verdict), window_start=start, window_samples=n, unjudged=why)

@@ -5,16 +5,16 @@ import json
 
 from rclpy.node import Node
 
-from drivetrain_bringup import topics
-from drivetrain_bringup.diagnostics import ERROR, OK, WARN, DiagnosticsPublisher
-from drivetrain_bringup.node_main import run_node
-from drivetrain_bringup.parameters import declare
-from drivetrain_bringup.qos import STREAM
-from drivetrain_bringup.waveform import MalformedWaveform, from_msg
 from drivetrain_interfaces.msg import FaultReport, WaveformBlock
+from drivetrain_ros import topics
+from drivetrain_ros.diagnostics import ERROR, OK, WARN, DiagnosticsPublisher
+from drivetrain_ros.node_main import StartupRefused, run_node
+from drivetrain_ros.parameters import declare
+from drivetrain_ros.waveform import MalformedWaveform, from_msg
 
 from .analysis import AnalysisSettings, Baseline
-from .classifier import DEFAULT_MODEL, FaultClassifier
+from .classifier import DEFAULT_MODEL, FaultClassifier, ModelError
+from .labels import VerdictKind
 from .monitor import SpeedHistory, WindowMonitor, report_fields
 
 DESCRIPTION = """fault_detector_node: sideband, time-synchronous-average and phase-portrait diagnostics of
@@ -24,9 +24,28 @@ signal when there is none).
 Publishes drivetrain_interfaces/FaultReport on detector/report and diagnostic_msgs/DiagnosticArray on
 /diagnostics (OK healthy, WARN fault of undetermined type or stream trouble, ERROR fault).
 
-Parameters: window_duration [s], window_overlap [-], channel, pinion_teeth, baseline_windows (healthy
-windows that set the phase-portrait and NA4 baseline at the start), baseline_file (JSON, instead of
-learning), model_file (classifier JSON; default: the packaged calibration)."""
+Parameters: window_duration [s], window_overlap [-], channel, pinion_teeth, carrier_frequency [Hz] and
+pole_pairs of the motor drive (where to look for the inverter lines), baseline_windows (healthy windows that
+set the phase-portrait and NA4 baseline at the start), baseline_file (JSON, instead of learning), model_file
+(classifier JSON; default: the packaged calibration)."""
+
+DIAGNOSTIC_LEVEL = {VerdictKind.HEALTHY: OK, VerdictKind.FAULT: ERROR, VerdictKind.UNDETERMINED: WARN,
+                    VerdictKind.NO_DATA: WARN}
+DEFAULT_SETTINGS = AnalysisSettings()
+
+
+def load_baseline(path: str) -> Baseline:
+    """The baseline stored at ``path``; ValueError says in one line why it cannot be used."""
+    try:
+        with open(path) as handle:
+            return Baseline.from_dict(json.load(handle))
+    except OSError as error:
+        raise ValueError(f"cannot read the baseline {path}: {error.strerror}") from None
+    except json.JSONDecodeError as error:
+        raise ValueError(f"the baseline {path} is not JSON: {error}") from None
+    except ValueError as error:
+        raise ValueError(f"{path}: {error}") from None
+
 
 class FaultDetectorNode(Node):
     def __init__(self):
@@ -35,27 +54,39 @@ class FaultDetectorNode(Node):
                          "29 Hz apart", low=0.2, high=10.0, read_only=True)
         overlap = declare(self, "window_overlap", 0.5, "Overlap of consecutive windows [-]", low=0.0, high=0.9,
                           read_only=True)
-        channel = declare(self, "channel", "pinion_accel_y", "Accelerometer channel to analyse", read_only=True)
-        teeth = declare(self, "pinion_teeth", 21, "Teeth of the monitored pinion", low=8, high=200,
-                        read_only=True)
+        channel = declare(self, "channel", topics.ACCELERATION_CHANNELS[1], "Accelerometer channel to analyse",
+                          read_only=True)
+        teeth = declare(self, "pinion_teeth", DEFAULT_SETTINGS.pinion_teeth, "Teeth of the monitored pinion",
+                        low=8, high=200, read_only=True)
+        carrier = declare(self, "carrier_frequency", DEFAULT_SETTINGS.carrier_frequency, "PWM carrier frequency "
+                          "of the inverter feeding the motor [Hz]", low=500.0, high=10000.0, read_only=True)
+        pole_pairs = declare(self, "pole_pairs", DEFAULT_SETTINGS.pole_pairs, "Pole pairs of the motor [-]",
+                             low=1, high=16, read_only=True)
         baseline_windows = declare(self, "baseline_windows", 3, "Healthy windows that set the baseline at the "
                                    "start (0: no baseline)", low=0, high=100, read_only=True)
         baseline_file = declare(self, "baseline_file", "", "JSON baseline to use instead of learning one",
                                 read_only=True)
         model_file = declare(self, "model_file", str(DEFAULT_MODEL), "Classifier model JSON", read_only=True)
-        baseline = Baseline.from_dict(json.load(open(baseline_file))) if baseline_file else None
-        self._monitor = WindowMonitor(window, overlap, channel, AnalysisSettings(pinion_teeth=teeth),
-                                      FaultClassifier.load(model_file), baseline, baseline_windows)
+        try:
+            settings = AnalysisSettings(pinion_teeth=teeth, carrier_frequency=carrier, pole_pairs=pole_pairs)
+            baseline = load_baseline(baseline_file) if baseline_file else None
+            classifier = FaultClassifier.load(model_file)
+        except (ValueError, ModelError) as error:
+            raise StartupRefused(error) from None
+        self._monitor = WindowMonitor(window, overlap, channel, settings, classifier, baseline, baseline_windows)
         self._speed = SpeedHistory()
-        self._report_pub = self.create_publisher(FaultReport, topics.DETECTOR_REPORT, 10)
+        self._report_pub = self.create_publisher(FaultReport, topics.DETECTOR_REPORT,
+                                                 topics.GRAPH_TOPICS[topics.DETECTOR_REPORT].qos)
         self._diagnostics = DiagnosticsPublisher(self, "gear_fault_detector")
-        self.create_subscription(WaveformBlock, topics.GEAR_ACCELERATION, self._on_accel, STREAM)
-        self.create_subscription(WaveformBlock, topics.MOTOR_SPEED, self._on_speed, STREAM)
+        self.create_subscription(WaveformBlock, topics.GEAR_ACCELERATION, self._on_accel,
+                                 topics.GRAPH_TOPICS[topics.GEAR_ACCELERATION].qos)
+        self.create_subscription(WaveformBlock, topics.MOTOR_SPEED, self._on_speed,
+                                 topics.GRAPH_TOPICS[topics.MOTOR_SPEED].qos)
         self.get_logger().info(f"analysing {channel} in {window:g} s windows ({overlap:.0%} overlap)")
 
     def _on_speed(self, msg: WaveformBlock) -> None:
         try:
-            self._speed.add(from_msg(msg, expected_channels=1))
+            self._speed.add(from_msg(msg, expected_names=topics.SPEED_CHANNELS))
         except MalformedWaveform as error:
             self._trouble(f"malformed speed block ignored: {error}")
 
@@ -78,9 +109,8 @@ class FaultDetectorNode(Node):
                                                                 1_000_000_000)
         msg.header.frame_id = "gearbox"
         self._report_pub.publish(msg)
-        level = {"healthy": OK, "fault": ERROR}.get(verdict.verdict, WARN)
-        self._diagnostics.publish(level, verdict.summary, {
-            "verdict": verdict.verdict, "fault_type": verdict.fault_type, "stage": verdict.stage,
+        self._diagnostics.publish(DIAGNOSTIC_LEVEL[verdict.verdict], verdict.summary, {
+            "verdict": verdict.verdict.value, "fault_type": verdict.fault_type, "stage": verdict.stage,
             "confidence": verdict.confidence, "shaft_frequency_hz": features.shaft_frequency,
             "shaft_frequency_source": features.shaft_frequency_source, "max_sideband_db": features.max_sideband_db,
             "sideband_extent": features.sideband_extent, "fm4": features.fm4, "na4": features.na4,

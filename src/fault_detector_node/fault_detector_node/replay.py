@@ -12,30 +12,29 @@ import json
 import sys
 from dataclasses import dataclass
 
-from drivetrain_bringup.bag import BagError, BagReport, read_messages
-from drivetrain_bringup.waveform import MalformedWaveform, from_msg
+from drivetrain_bags.bag import BagError, BagReport, read_messages
+from drivetrain_ros import topics
+from drivetrain_ros.waveform import MalformedWaveform, from_msg
 
 from .analysis import AnalysisSettings
-from .classifier import DEFAULT_MODEL, FaultClassifier
+from .classifier import DEFAULT_MODEL, FaultClassifier, ModelError
+from .labels import FaultLabel, VerdictKind
 from .monitor import SpeedHistory, WindowMonitor, report_fields
 
-ACCEL = "/gear/acceleration"
-SPEED = "/motor/speed"
-TRUTH = "/gear/fault_state"
+ACCEL = topics.absolute(topics.GEAR_ACCELERATION)
+SPEED = topics.absolute(topics.MOTOR_SPEED)
+TRUTH = topics.absolute(topics.GEAR_FAULT_STATE)
+DEFAULT_CHANNEL = topics.ACCELERATION_CHANNELS[1]
 
 
 @dataclass
 class ReplayResult:
     reports: list  # dicts, one per window
-    truth: list  # (first_sample_index, fault label)
+    truth: list  # (first_sample_index, FaultLabel)
     bag: BagReport
 
 
-def fault_label(fault_type: str, stage: int) -> str:
-    return "healthy" if fault_type in ("healthy", "") else f"{fault_type} {stage}"
-
-
-def replay(path: str, window: float = 1.0, overlap: float = 0.5, channel: str = "pinion_accel_y",
+def replay(path: str, window: float = 1.0, overlap: float = 0.5, channel: str = DEFAULT_CHANNEL,
            model: str = str(DEFAULT_MODEL), progress=None) -> ReplayResult:
     bag = BagReport(str(path))
     monitor = WindowMonitor(window, overlap, channel, AnalysisSettings(), FaultClassifier.load(model))
@@ -45,8 +44,7 @@ def replay(path: str, window: float = 1.0, overlap: float = 0.5, channel: str = 
         if progress is not None and n % 200 == 0:
             progress(n, item.log_time_ns)
         if item.topic == TRUTH:
-            truth.append((int(item.message.first_sample_index), fault_label(item.message.fault_type,
-                                                                              item.message.stage)))
+            truth.append((int(item.message.first_sample_index), FaultLabel.of_fault_state(item.message)))
             continue
         if item.topic not in (ACCEL, SPEED):
             continue
@@ -73,14 +71,17 @@ def truth_at(index: int, truth: list) -> str:
     current = "unknown"
     for first, label in sorted(truth):
         if first <= index:
-            current = label
+            current = str(label)
     return current
 
 
 def detected_label(report: dict) -> str:
-    return {"fault": f"{report['fault_type']} {report['stage'] or '(stage undetermined)'}", "healthy": "healthy",
-            "fault_type_undetermined": "fault, type undetermined",
-            "no_data": "no verdict (speed changing)"}.get(report["verdict"], report["verdict"])
+    verdict = VerdictKind(report["verdict"])
+    if verdict is VerdictKind.FAULT:
+        return f"{report['fault_type']}_{report['stage']}" if report["stage"] else \
+            f"{report['fault_type']} (stage undetermined)"
+    return {VerdictKind.HEALTHY: str(FaultLabel()), VerdictKind.UNDETERMINED: "fault, type undetermined",
+            VerdictKind.NO_DATA: "no verdict (speed changing)"}[verdict]
 
 
 def print_summary(result: ReplayResult, out=sys.stdout) -> None:
@@ -101,7 +102,7 @@ def main(argv=None) -> int:
     parser.add_argument("--out", help="write the reports as JSON lines to this file")
     parser.add_argument("--window", type=float, default=1.0, help="analysis window [s]")
     parser.add_argument("--overlap", type=float, default=0.5, help="window overlap [-]")
-    parser.add_argument("--channel", default="pinion_accel_y")
+    parser.add_argument("--channel", default=DEFAULT_CHANNEL)
     parser.add_argument("--model", default=str(DEFAULT_MODEL), help="classifier model JSON")
     args = parser.parse_args(argv)
 
@@ -110,7 +111,7 @@ def main(argv=None) -> int:
 
     try:
         result = replay(args.bag, args.window, args.overlap, args.channel, args.model, progress)
-    except BagError as error:
+    except (BagError, ModelError) as error:
         print(f"\nreplay_bag: {error}", file=sys.stderr)
         return 2
     print(file=sys.stderr)

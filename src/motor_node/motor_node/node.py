@@ -1,9 +1,9 @@
-"""ROS 2 adapter of the inverter + induction motor model: the lead of the motor/gear co-simulation.
+"""ROS 2 adapter of the inverter-fed induction motor: the lead side of the lock-step motor/gear exchange.
 
-Exchange (lock-step, deterministic): the motor publishes torque block n on ``motor/torque``; the gear node
-advances on it and answers with the shaft speed at the block's end on ``gear/shaft_speed``; the motor then
-computes block n + 1 from that speed. The motor owns the simulated clock and publishes ``/clock`` at each
-block start; every message is stamped with the simulated time of its first sample.
+The exchange rules are ``drivetrain_model.exchange.MotorExchange``'s; this node carries its blocks over DDS:
+torque block n goes out on ``motor/torque``, its answer comes back on ``gear/shaft_speed``, and the answer
+yields block n + 1. The motor owns the simulated clock and publishes ``/clock`` at each block start; every
+message is stamped with the simulated time of its first sample.
 """
 from __future__ import annotations
 
@@ -17,16 +17,15 @@ from rclpy.time import Time
 from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import JointState
 
-from drivetrain_bringup import topics
-from drivetrain_bringup.diagnostics import OK, WARN, DiagnosticsPublisher
-from drivetrain_bringup.node_main import run_node
-from drivetrain_bringup.parameters import declare
-from drivetrain_bringup.qos import EXCHANGE, STREAM
-from drivetrain_bringup.waveform import MalformedWaveform, Waveform, from_msg, to_msg
 from drivetrain_interfaces.msg import WaveformBlock
-
-from .induction_motor import MotorModel, MotorParameters, ShaftMeasurement
-from .inverter import InverterParameters
+from drivetrain_model.exchange import MotorExchange, ShaftAnswer, TorqueBlock
+from drivetrain_model.induction_motor import MotorModel, ShaftMeasurement, check_supply_frequency
+from drivetrain_model.parameters import DrivetrainConfig, InverterParameters
+from drivetrain_ros import topics
+from drivetrain_ros.diagnostics import OK, WARN, DiagnosticsPublisher
+from drivetrain_ros.node_main import StartupRefused, run_node
+from drivetrain_ros.parameters import declare
+from drivetrain_ros.waveform import MalformedWaveform, Waveform, from_msg, to_msg
 
 DESCRIPTION = """motor_node: SPWM V/f inverter feeding a dq induction motor (Table 5 of the paper).
 
@@ -42,102 +41,112 @@ SPEED_DECIMATION_RATE = 1000.0  # [Hz] of motor/speed
 WAITING_WARN_AFTER = 2.0  # [s] wall time without an answer from the gear node before a warning
 # [s] A reliable DDS sample that is lost on the way is only repaired at the writer's next heartbeat (3 s by
 # default in Fast DDS); with one block in flight no later sample reveals the gap. The motor sends the same
-# block again when the answer is this late; the gear node answers a repeat with the same speed.
+# block again when the answer is this late; the gear side answers a repeat with the same answer.
 RESEND_AFTER = 0.2
+
+DEFAULTS = DrivetrainConfig()
 
 
 class MotorNode(Node):
     def __init__(self):
         super().__init__("motor_node")
-        self._supply = declare(self, "supply_frequency", 60.0, "Inverter output frequency setpoint [Hz]; "
-                               "changes ramp at 30 Hz/s", low=0.0, high=120.0)
-        carrier = declare(self, "carrier_frequency", 2500.0, "Triangular PWM carrier frequency [Hz]",
-                          low=500.0, high=10000.0, read_only=True)
-        rate = declare(self, "integration_rate", 100000.0, "Fixed integration rate of the model [Hz]",
-                       low=20000.0, high=1000000.0, read_only=True)
+        inverter = DEFAULTS.inverter
+        supply = declare(self, "supply_frequency", inverter.rated_frequency, "Inverter output frequency "
+                         f"setpoint [Hz]; changes ramp at {inverter.frequency_ramp:g} Hz/s", low=0.0,
+                         high=inverter.max_frequency)
+        carrier = declare(self, "carrier_frequency", inverter.carrier_frequency, "Triangular PWM carrier "
+                          "frequency [Hz]", low=500.0, high=10000.0, read_only=True)
+        rate = declare(self, "integration_rate", DEFAULTS.integration_rate, "Fixed integration rate of the "
+                       "model [Hz]", low=20000.0, high=1000000.0, read_only=True)
         block = declare(self, "block_duration", 0.005, "Simulated time per exchanged block [s]",
                         low=0.0005, high=0.05, read_only=True)
         self._rtf = declare(self, "real_time_factor", 1.0, "Simulated seconds per wall second; 0 runs as "
                             "fast as the exchange allows", low=0.0, high=1000.0)
-        pinion = declare(self, "pinion_inertia", 0.005, "Inertia on the motor shaft besides the rotor [kg m^2] "
-                         "(the pinion's J1), for the speed prediction within a block", low=0.0, high=10.0,
-                         read_only=True)
+        pinion = declare(self, "pinion_inertia", DEFAULTS.dynamics.pinion_inertia, "Inertia on the motor shaft "
+                         "besides the rotor [kg m^2] (the pinion's J1), for the speed prediction within a block",
+                         low=0.0, high=10.0, read_only=True)
         joint_rate = declare(self, "joint_state_rate", 50.0, "JointState messages per simulated second [Hz]",
                              low=0.1, high=1000.0, read_only=True)
-        inverter = InverterParameters(carrier_frequency=carrier)
-        self._model = MotorModel(1.0 / rate, MotorParameters(), inverter, self._supply, pinion_inertia=pinion)
+        self._inverter = InverterParameters(carrier_frequency=carrier)
+        try:
+            model = MotorModel(1.0 / rate, DEFAULTS.motor, self._inverter, supply, pinion_inertia=pinion)
+        except ValueError as error:
+            raise StartupRefused(error) from None
+        block_steps = max(1, int(round(block * rate)))
+        self._exchange = MotorExchange(model, block_steps)
         self._rate = rate
-        self._block_steps = max(1, int(round(block * rate)))
         self._speed_every = max(1, int(round(rate / SPEED_DECIMATION_RATE)))
-        self._joint_every = max(1, int(round(1.0 / (joint_rate * self._block_steps / rate))))
-        self._torque_pub = self.create_publisher(WaveformBlock, topics.MOTOR_TORQUE, EXCHANGE)
-        self._speed_pub = self.create_publisher(WaveformBlock, topics.MOTOR_SPEED, STREAM)
+        self._joint_every = max(1, int(round(1.0 / (joint_rate * block_steps / rate))))
+        self._torque_pub = self.create_publisher(WaveformBlock, topics.MOTOR_TORQUE,
+                                                 topics.GRAPH_TOPICS[topics.MOTOR_TORQUE].qos)
+        self._speed_pub = self.create_publisher(WaveformBlock, topics.MOTOR_SPEED,
+                                                topics.GRAPH_TOPICS[topics.MOTOR_SPEED].qos)
         self._joint_pub = self.create_publisher(JointState, topics.MOTOR_JOINT_STATE, 10)
         self._clock_pub = self.create_publisher(ClockMsg, topics.CLOCK, 10)
         self._diagnostics = DiagnosticsPublisher(self, "induction_motor")
-        self.create_subscription(WaveformBlock, topics.GEAR_SHAFT_SPEED, self._on_shaft_speed, EXCHANGE)
-        self.add_on_set_parameters_callback(self._on_set_parameters)
-        steady = Clock(clock_type=ClockType.STEADY_TIME)
-        self.create_timer(1.0, self._report, clock=steady)
-        self.create_timer(RESEND_AFTER / 2, self._resend_if_unanswered, clock=steady)
-        self._steady = steady
-        self._sent = None  # the torque message awaiting its answer
+        self.create_subscription(WaveformBlock, topics.GEAR_SHAFT_SPEED, self._on_shaft_speed,
+                                 topics.GRAPH_TOPICS[topics.GEAR_SHAFT_SPEED].qos)
+        self.add_on_set_parameters_callback(self._validate_parameters)
+        self.add_post_set_parameters_callback(self._apply_parameters)
+        self._steady = Clock(clock_type=ClockType.STEADY_TIME)
+        self.create_timer(1.0, self._report, clock=self._steady)
+        self.create_timer(RESEND_AFTER / 2, self._resend_if_unanswered, clock=self._steady)
+        self._sent: WaveformBlock | None = None  # the torque message awaiting its answer
         self._resends = 0
-        self._block = 0
         self._angle = 0.0
         self._last_torque = 0.0
         self._last_speed = 0.0
         self._wall_start = time.monotonic()
         self._waiting_since = time.monotonic()
-        self._pending = None
         self._pace_timer = None
         self._compute_seconds = 0.0
-        self.get_logger().info(f"motor model: {rate:.0f} Hz integration, {self._block_steps} steps per block, "
-                               f"supply {self._supply} Hz, real-time factor {self._rtf}")
-        self._advance(None)
+        self.get_logger().info(f"motor model: {rate:.0f} Hz integration, {block_steps} steps per block, "
+                               f"supply {supply} Hz, real-time factor {self._rtf}")
+        self._publish_when_due(self._timed(self._exchange.start))
+
+    @property
+    def _simulated_time(self) -> float:
+        return self._exchange.block * self._exchange.block_steps / self._rate
 
     # -- exchange --------------------------------------------------------------------------------------
-    def _advance(self, shaft: ShaftMeasurement | None) -> None:
-        """Compute the next torque block from what the shaft did, then publish it (paced if asked)."""
+    def _timed(self, compute, *args) -> TorqueBlock:
         started = time.perf_counter()
-        first = self._block * self._block_steps
-        out = self._model.advance(self._block_steps, shaft)
+        block = compute(*args)
         self._compute_seconds += time.perf_counter() - started
-        stamp_ns = int(round(first / self._rate * 1e9))
-        torque = Waveform(out.torque[:, None], self._rate, first, ("electromagnetic_torque",), ("N*m",),
-                          stamp_ns, "motor_shaft")
-        offset = (-first - 1) % self._speed_every  # steps whose global index + 1 is a multiple of the ratio
-        speed_samples = out.speed[offset::self._speed_every]
-        speed = Waveform(speed_samples[:, None], self._rate / self._speed_every, (first + offset + 1) //
-                         self._speed_every, ("rotor_speed",), ("rad/s",),
-                         int(round((first + offset + 1) / self._rate * 1e9)), "motor_shaft")
-        self._angle = (self._angle + float(out.speed.mean()) * self._block_steps / self._rate) % (2 * math.pi)
-        self._last_torque, self._last_speed = float(out.torque.mean()), float(out.speed[-1])
-        self._pending = (torque, speed if speed_samples.size else None, stamp_ns)
-        due = self._wall_start + (first / self._rate) / self._rtf if self._rtf > 0 else 0.0
+        return block
+
+    def _publish_when_due(self, block: TorqueBlock) -> None:
+        """Publish ``block`` now, or when the wall clock reaches its simulated time (real_time_factor > 0)."""
+        due = self._wall_start + (block.first_step / self._rate) / self._rtf if self._rtf > 0 else 0.0
         delay = due - time.monotonic()
         if delay > 0:
-            self._pace_timer = self.create_timer(delay, self._publish_pending, clock=self._steady)
+            self._pace_timer = self.create_timer(delay, lambda: self._publish(block), clock=self._steady)
         else:
-            self._publish_pending()
+            self._publish(block)
 
-    def _publish_pending(self) -> None:
+    def _publish(self, block: TorqueBlock) -> None:
         if self._pace_timer is not None:
             self.destroy_timer(self._pace_timer)
             self._pace_timer = None
-        torque, speed, stamp_ns = self._pending
-        clock = ClockMsg()
-        clock.clock = Time(nanoseconds=stamp_ns).to_msg()
+        first, n = block.first_step, block.torque.shape[0]
+        stamp_ns = int(round(first / self._rate * 1e9))
+        self._angle = (self._angle + float(block.speed.mean()) * n / self._rate) % (2 * math.pi)
+        self._last_torque, self._last_speed = float(block.torque.mean()), float(block.speed[-1])
+        clock = ClockMsg(clock=Time(nanoseconds=stamp_ns).to_msg())
         self._clock_pub.publish(clock)
-        if self._block % self._joint_every == 0:
+        if block.index % self._joint_every == 0:
             joint = JointState(name=["motor_shaft"], position=[self._angle], velocity=[self._last_speed],
                                effort=[self._last_torque])
             joint.header.stamp = clock.clock
             joint.header.frame_id = "motor_shaft"
             self._joint_pub.publish(joint)
-        if speed is not None:
-            self._speed_pub.publish(to_msg(speed))
-        self._sent = to_msg(torque)
+        speed_first, speed = block.speed_samples(self._speed_every)
+        if speed.size:
+            stamp = int(round(speed_first * self._speed_every / self._rate * 1e9))
+            self._speed_pub.publish(to_msg(Waveform(speed[:, None], self._rate / self._speed_every, speed_first,
+                                                    topics.SPEED_CHANNELS, ("rad/s",), stamp, "motor_shaft")))
+        self._sent = to_msg(Waveform(block.torque[:, None], self._rate, first, topics.TORQUE_CHANNELS, ("N*m",),
+                                     stamp_ns, "motor_shaft"))
         self._torque_pub.publish(self._sent)
         self._waiting_since = time.monotonic()
 
@@ -149,33 +158,41 @@ class MotorNode(Node):
 
     def _on_shaft_speed(self, msg: WaveformBlock) -> None:
         try:
-            block = from_msg(msg, expected_channels=2)
+            answer = from_msg(msg, expected_names=topics.SHAFT_CHANNELS)
         except MalformedWaveform as error:
             self.get_logger().error(f"ignoring malformed shaft speed block: {error}")
             return
-        if block.first_sample_index != self._block or self._sent is None:
-            return  # an answer to an earlier run or a repeat; the exchange waits for block self._block
-        self._sent = None
-        self._block += 1
-        self._advance(ShaftMeasurement(float(block.samples[0, 0]), float(block.samples[0, 1])))
+        speed, torque = answer.samples[0]
+        block = self._timed(self._exchange.on_answer, ShaftAnswer(
+            answer.first_sample_index, answer.first_sample_index + 1, ShaftMeasurement(float(speed), float(torque))))
+        if block is not None:
+            self._sent = None
+            self._publish_when_due(block)
 
     # -- parameters and status -------------------------------------------------------------------------
-    def _on_set_parameters(self, params) -> SetParametersResult:
+    def _validate_parameters(self, params) -> SetParametersResult:
         for param in params:
             if param.name == "supply_frequency":
-                self._model.set_supply_frequency(param.value)
-            elif param.name == "real_time_factor":
-                self._rtf = param.value
-                sim = self._block * self._block_steps / self._rate
-                self._wall_start = time.monotonic() - (sim / self._rtf if self._rtf > 0 else 0.0)
+                try:
+                    check_supply_frequency(self._inverter, param.value)
+                except ValueError as error:
+                    return SetParametersResult(successful=False, reason=str(error))
         return SetParametersResult(successful=True)
 
+    def _apply_parameters(self, params) -> None:
+        for param in params:
+            if param.name == "supply_frequency":
+                self._exchange.model.set_supply_frequency(param.value)
+            elif param.name == "real_time_factor":
+                self._rtf = param.value
+                sim = self._simulated_time
+                self._wall_start = time.monotonic() - (sim / self._rtf if self._rtf > 0 else 0.0)
+
     def _report(self) -> None:
-        sim_time = self._block * self._block_steps / self._rate
         waiting = time.monotonic() - self._waiting_since
-        values = {"simulated_time_s": sim_time, "resent_blocks": self._resends, "supply_frequency_hz": self._model.frequency,
-                  "rotor_speed_rad_s": self._last_speed, "torque_n_m": self._last_torque,
-                  "model_compute_s": self._compute_seconds,
+        values = {"simulated_time_s": self._simulated_time, "resent_blocks": self._resends,
+                  "supply_frequency_hz": self._exchange.model.frequency, "rotor_speed_rad_s": self._last_speed,
+                  "torque_n_m": self._last_torque, "model_compute_s": self._compute_seconds,
                   "wall_s": time.monotonic() - self._wall_start}
         if self._sent is not None and waiting > WAITING_WARN_AFTER:
             self._diagnostics.publish(WARN, f"waiting {waiting:.0f} s for gear_sim_node's shaft speed", values)
@@ -183,9 +200,9 @@ class MotorNode(Node):
             self._diagnostics.publish(OK, "running", values)
 
     def destroy_node(self):
-        sim_time = self._block * self._block_steps / self._rate
-        self.get_logger().info(f"simulated {sim_time:.3f} s; model compute {self._compute_seconds:.3f} s of "
-                               f"{time.monotonic() - self._wall_start:.3f} s wall; {self._resends} blocks resent")
+        self.get_logger().info(f"simulated {self._simulated_time:.3f} s; model compute {self._compute_seconds:.3f} "
+                               f"s of {time.monotonic() - self._wall_start:.3f} s wall; {self._resends} blocks "
+                               "resent")
         super().destroy_node()
 
 

@@ -1,0 +1,98 @@
+"""recorder: record the graph's topics, as serialized messages, to a rosbag2 bag (metadata.yaml + .mcap).
+
+Log times are the messages' own stamps (/clock: its time), i.e. the graph's simulated time of their first
+sample, so the bag keeps the timeline the graph runs on whatever order messages arrive in.
+"""
+from __future__ import annotations
+
+import time
+
+from rclpy.clock import Clock as RosClock, ClockType
+from rclpy.node import Node
+from rclpy.serialization import deserialize_message
+from rosgraph_msgs.msg import Clock
+
+from drivetrain_ros import topics
+from drivetrain_ros.diagnostics import OK, DiagnosticsPublisher
+from drivetrain_ros.node_main import StartupRefused, run_node
+from drivetrain_ros.parameters import declare
+
+from .bag import BagWriter
+
+DESCRIPTION = """recorder: write the graph's topics to a rosbag2 bag with MCAP storage (rosbags), the
+project's message definitions embedded.
+
+Parameters: bag (output directory, must not exist), topics (list; default every topic of the graph),
+compression (none | zstd chunk compression), start_time and stop_time [s of simulated time] (record the
+messages stamped in [start_time, stop_time); stop_time > 0 ends the recorder by itself; the ground truth
+gear/fault_state is kept from before start_time too). SIGINT or SIGTERM close the bag cleanly."""
+
+STOP_GRACE = 0.1  # [s] of simulated time
+
+class Recorder(Node):
+    def __init__(self):
+        super().__init__("recorder")
+        path = declare(self, "bag", f"bags/drivetrain_{time.strftime('%Y%m%d_%H%M%S')}",
+                       "Output bag directory (must not exist)", read_only=True)
+        wanted = declare(self, "topics", list(topics.GRAPH_TOPICS), "Topics to record", read_only=True)
+        compression = declare(self, "compression", "none", "none or zstd (MCAP chunk compression)",
+                              read_only=True, constraints="none, zstd")
+        self._start = declare(self, "start_time", 0.0, "Simulated time from which to record [s]", low=0.0,
+                              high=1e9, read_only=True)
+        self._stop = declare(self, "stop_time", 0.0, "Simulated time at which to stop (0: never) [s]", low=0.0,
+                             high=1e9, read_only=True)
+        unknown = [t for t in wanted if t not in topics.GRAPH_TOPICS]
+        if unknown:
+            raise StartupRefused(f"unknown topics {unknown}; the graph has {', '.join(topics.GRAPH_TOPICS)}")
+        try:
+            self._writer = BagWriter(path, compression)
+        except (ValueError, OSError) as error:
+            raise StartupRefused(error) from None
+        self._sim_ns = None
+        self.create_subscription(Clock, topics.CLOCK, self._on_clock, 100)
+        for name in wanted:
+            topic = topics.GRAPH_TOPICS[name]
+            self.create_subscription(topics.message_class(topic.msgtype), name, self._recorder_for(topic),
+                                     topic.qos, raw=True)
+        self.finished = False
+        self._diagnostics = DiagnosticsPublisher(self, "bag_recorder")
+        self.create_timer(1.0, self._report, clock=RosClock(clock_type=ClockType.STEADY_TIME))
+        self.get_logger().info(f"recording {len(wanted)} topics to {path}")
+
+    def _report(self) -> None:
+        counts = {f"messages {topic}": n for topic, n in sorted(self._writer.counts.items())}
+        self._diagnostics.publish(OK, f"recording to {self._writer.path}", counts)
+
+    def _on_clock(self, msg: Clock) -> None:
+        self._sim_ns = msg.clock.sec * 1_000_000_000 + msg.clock.nanosec
+        # a little past stop_time, so that the blocks stamped just before it (published after this clock)
+        # are in
+        if self._stop > 0 and self._sim_ns >= (self._stop + STOP_GRACE) * 1e9 and not self.finished:
+            self.finished = True  # run_node then closes the bag and exits
+            self.get_logger().info(f"stop_time {self._stop} s reached")
+
+    def _recorder_for(self, topic: topics.Topic):
+        pytype = topics.message_class(topic.msgtype)
+        name = topics.absolute(topic.name)
+
+        def record(cdr: bytes) -> None:
+            msg = deserialize_message(cdr, pytype)
+            stamp = msg.clock if topic.name == topics.CLOCK else msg.header.stamp
+            now = stamp.sec * 1_000_000_000 + stamp.nanosec
+            # the ground truth (latched) is kept whatever start_time says
+            if self.finished or (now < self._start * 1e9 and not topic.latched):
+                return
+            if self._stop > 0 and now >= self._stop * 1e9:
+                return
+            self._writer.write(name, topic.msgtype, max(now, int(self._start * 1e9)), cdr)
+        return record
+
+    def destroy_node(self):
+        self._writer.close()
+        counts = ", ".join(f"{t}: {n}" for t, n in sorted(self._writer.counts.items()))
+        self.get_logger().info(f"closed {self._writer.path} ({counts})")
+        super().destroy_node()
+
+
+def main(argv=None):
+    return run_node(Recorder, DESCRIPTION, argv)

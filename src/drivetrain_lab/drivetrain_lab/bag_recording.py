@@ -1,0 +1,73 @@
+"""Record the committed bags in bags/ with the project's own nodes and recorder.
+
+Each bag: the three nodes and the recorder on a DDS domain of their own, the motor as fast as the exchange
+allows, the span 3.0-6.5 s of simulated time (after the start-up transient) of the accelerometers, the motor
+speed, the ground truth, the detector's live reports and /clock. One more bag changes the fault at runtime.
+
+Usage: make bags, or python -m drivetrain_lab.bag_recording [--out bags] [name ...]
+"""
+import argparse
+import shutil
+import sys
+import time
+from pathlib import Path
+
+from drivetrain_ros import topics
+
+from .graph import Collector, fresh_domain, set_parameters, start_node, stop
+
+TOPICS = [topics.GEAR_ACCELERATION, topics.GEAR_FAULT_STATE, topics.MOTOR_SPEED, topics.DETECTOR_REPORT,
+          topics.CLOCK]
+BAGS = {  # name: (fault at start, runtime change (at simulated s, fault), stop time)
+    "healthy": (("healthy", 0), None, 6.5),
+    "root_fracture_4": (("root_fracture", 4), None, 6.5),
+    "flank_fracture_2": (("flank_fracture", 2), None, 6.5),
+    "flank_fracture_4": (("flank_fracture", 4), None, 6.5),
+    "interior_fatigue_1": (("interior_fatigue", 1), None, 6.5),
+    "interior_fatigue_2": (("interior_fatigue", 2), None, 6.5),
+    "runtime_change_healthy_to_flank_fracture_2": (("healthy", 0), (5.0, ("flank_fracture", 2)), 8.5),
+}
+
+
+def record(name: str, out: Path) -> None:
+    (fault_type, stage), change, stop_time = BAGS[name]
+    path = out / name
+    if path.exists():
+        shutil.rmtree(path)
+    domain = fresh_domain()
+    collector = Collector(domain)
+    gear = start_node("gear_sim_node", domain, fault_type=fault_type, fault_stage=stage)
+    detector = start_node("fault_detector_node", domain)
+    recorder = start_node("drivetrain_bags", domain, executable_name="recorder", bag=str(path),
+                          topics=TOPICS, start_time=3.0, stop_time=stop_time)
+    try:
+        collector.wait_for(lambda c: c.publishers_of(topics.DETECTOR_REPORT) and
+                           c.recorded(topics.GEAR_FAULT_STATE) >= 1, 60)
+        # paced at first, so that the recorder has discovered the motor before the recorded span begins
+        motor = start_node("motor_node", domain, real_time_factor=0.5)
+        collector.wait_for(lambda c: c.node.count_subscribers(topics.MOTOR_SPEED) >= 3, 30)
+        time.sleep(2.0)
+        set_parameters("/motor_node", domain, real_time_factor=0.0)
+        if change is not None:
+            at, (new_type, new_stage) = change
+            collector.wait_for(lambda c: c.accel_seconds() >= at, 120)
+            print(f"[bags] {name}: {set_parameters('/gear_sim_node', domain, fault_type=new_type, fault_stage=new_stage)}")
+        recorder.wait(timeout=300)
+        print(f"[bags] {name}: {recorder.communicate()[0].strip().splitlines()[-1]}")
+    finally:
+        for proc in (motor, gear, detector, recorder):
+            stop(proc)
+        collector.close()
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--out", type=Path, default=Path(__file__).resolve().parents[3] / "bags")
+    parser.add_argument("names", nargs="*", default=list(BAGS))
+    args = parser.parse_args()
+    for name in args.names:
+        record(name, args.out)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,406 @@
+"""The finite-element check of the potential-energy stiffness: writes docs/stiffness_fem.{md,png,json}.
+
+Usage: make fem-report, or python -m drivetrain_lab.fem_report [--out docs] [--size 1e-4]
+
+Runs the 2D FEM tooth (drivetrain_model.tooth_fem, the package's "fem" extra) for the healthy tooth and every
+stage of TRF, TFF and TIFF at 24 positions along the path of contact (the table uses the paper's eight of
+them), next to the PEM (drivetrain_model.mesh_stiffness). Also: a mesh-convergence study, the decomposition of the
+healthy difference (cantilever vs gear body), the plane-strain and root-fillet variants, the local contact part
+against the PEM's Hertz term, and the pair's single stiffness against ISO 6336. About 8 minutes on 2 cores.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import time
+from dataclasses import asdict, replace
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from drivetrain_model.faults import ALL_FAULTS, STAGES, Fault, FaultType  # noqa: E402
+from drivetrain_model.geometry import GearPairParameters, MeshGeometry  # noqa: E402
+from drivetrain_model.mesh_stiffness import PairStiffnessModel, ToothModel, iso6336_single_stiffness  # noqa: E402
+from drivetrain_model.tooth_fem import (FemSettings, ToothFEM, compare_with_pem, path_positions,  # noqa: E402
+                                     tooth_compliance)
+
+CURVE_POSITIONS = 24  # the table's eight are every third of these (indices 1, 4, ..., 22)
+TABLE_INDEX = np.arange(1, CURVE_POSITIONS, 3)
+CONVERGENCE_SIZES = (0.4e-3, 0.2e-3, 0.1e-3)  # [m] tooth element sizes, each half the last
+CONVERGENCE_FAULTS = [Fault(), Fault(FaultType.ROOT_FRACTURE, 3), Fault(FaultType.FLANK_FRACTURE, 2),
+                      Fault(FaultType.INTERIOR_FATIGUE, 1)]
+UNIT = 1e9  # N/m per m of face width -> N/(mm um)
+
+
+def bound(fault: Fault) -> float | None:
+    """The paper's bound on |PEM - FEM| / FEM (Tables 3-4 text); None where the paper has no FEM check (TRF)."""
+    if fault.type is FaultType.FLANK_FRACTURE:
+        return 0.20 if fault.stage == 2 else 0.10
+    if fault.type is FaultType.INTERIOR_FATIGUE:
+        return 0.05
+    return None
+
+
+def per_width(k: np.ndarray, pair: GearPairParameters) -> np.ndarray:
+    return np.asarray(k) / pair.face_width / UNIT
+
+
+def convergence(pair, base: FemSettings, s: np.ndarray) -> dict:
+    result = {}
+    for fault in CONVERGENCE_FAULTS:
+        levels = []
+        for size in CONVERGENCE_SIZES:
+            settings = replace(base, tooth_element_size=size)
+            start = time.perf_counter()
+            comparison = compare_with_pem(pair, fault, s, settings)
+            levels.append({"size_mm": size * 1e3, "dofs": comparison.dofs, "seconds": time.perf_counter() - start,
+                           "fem": per_width(comparison.fem, pair).tolist()})
+        result[fault.abbreviation] = levels
+    return result
+
+
+def largest_change(a, b) -> float:
+    a, b = np.asarray(a), np.asarray(b)
+    loaded = (a > 0) & (b > 0)
+    return float(np.max(np.abs(b[loaded] / a[loaded] - 1.0)))
+
+
+def diagnostics(pair, settings: FemSettings, s: np.ndarray) -> dict:
+    """Where the healthy difference comes from, and how the modelling choices move the FEM value."""
+    material = pair.material
+    alpha = MeshGeometry(pair).load_angle(s, on_pinion=True)
+    pem = ToothModel(pair.pinion, material.youngs_modulus, material.shear_modulus).compliance(alpha)
+    healthy = ToothFEM(pair.pinion, material, Fault(), settings)
+    patch, centre = healthy.solve(alpha)
+    clamped = ToothFEM(pair.pinion, material, Fault(), replace(settings, support="root")).solve(alpha)[1]
+    strain = ToothFEM(pair.pinion, material, Fault(), replace(settings, plane="strain")).solve(alpha)[1]
+    fillet = ToothFEM(pair.pinion, material, Fault(), replace(settings, fillet_radius=0.38 * pair.pinion.module)
+                      ).solve(alpha)[1]
+    hertz = PairStiffnessModel(pair).hertz_compliance  # eq. (2), per unit face width
+    k = lambda c: (1.0 / np.asarray(c) / UNIT).tolist()  # noqa: E731  compliance per width -> N/(mm um)
+    return {
+        "fem_bore": k(centre), "pem_total": k(pem.total),
+        "fem_clamped_root": k(clamped), "pem_cantilever": k(pem.total - pem.body),
+        "fem_body_compliance": ((centre - clamped) * UNIT).tolist(), "pem_body_compliance": (pem.body * UNIT).tolist(),
+        "fem_plane_strain": k(strain), "fem_fillet": k(fillet),
+        "local_over_hertz": ((patch - centre) / hertz).tolist(),
+    }
+
+
+def iso_comparison(pair, settings: FemSettings) -> dict:
+    """Single stiffness of the pair at the pitch point: FEM teeth + the PEM's Hertz term, the PEM, ISO 6336."""
+    mesh = MeshGeometry(pair)
+    s_pitch = pair.pinion.base_radius * math.tan(pair.pinion.pressure_angle)
+    material = pair.material
+    c_pinion = tooth_compliance(ToothFEM(pair.pinion, material, Fault(), settings),
+                                mesh.load_angle(np.array([s_pitch]), True))[0]
+    gear_settings = replace(settings, body_element_size=2 * settings.body_element_size,
+                            grading_distance=2 * settings.grading_distance)
+    c_gear = tooth_compliance(ToothFEM(pair.gear, material, Fault(), gear_settings),
+                              mesh.load_angle(np.array([s_pitch]), False))[0]
+    hertz = PairStiffnessModel(pair).hertz_compliance  # eq. (2), per unit face width
+    fem_pair = 1.0 / (hertz + c_pinion + c_gear) / UNIT
+    pem_pair = float(PairStiffnessModel(pair).stiffness(np.array([s_pitch]))[0]) / pair.face_width / UNIT
+    iso = iso6336_single_stiffness(pair) / UNIT
+    return {"fem_pair": fem_pair, "pem_pair": pem_pair, "iso_c_prime": iso, "iso_c_th": iso / 0.8,
+            "fem_pinion_tooth": 1.0 / c_pinion / UNIT, "fem_gear_tooth": 1.0 / c_gear / UNIT,
+            "hertz": 1.0 / hertz / UNIT}
+
+
+def figure(pair, data: dict, path: Path):
+    s = np.array(data["positions_m"])
+    mesh = MeshGeometry(pair)
+    angle = np.degrees((s - mesh.s_start) / pair.pinion.base_radius)
+    fig, axes = plt.subplots(3, 4, figsize=(15, 9.5), sharex=True)
+    dense = np.linspace(mesh.s_start, mesh.s_end, 800)
+    dense_angle = np.degrees((dense - mesh.s_start) / pair.pinion.base_radius)
+    material = pair.material
+    for ax, fault in zip(axes.ravel(), ALL_FAULTS):
+        entry = data["faults"][fault.abbreviation]
+        pem = ToothModel(pair.pinion, material.youngs_modulus, material.shear_modulus, fault).compliance(
+            mesh.load_angle(dense, on_pinion=True)).total
+        ax.plot(dense_angle, 1.0 / pem / UNIT, "-", color="C0", label="PEM")
+        ax.plot(angle, entry["fem"], "o", ms=3, color="C3", label="FEM")
+        ax.plot(angle[TABLE_INDEX], np.array(entry["fem"])[TABLE_INDEX], "o", mfc="none", ms=7, color="k",
+                label="table positions")
+        if fault != Fault():
+            ax.plot(angle, data["faults"]["healthy"]["fem"], ":", color="0.5", lw=1, label="healthy FEM")
+        ax.set_title(fault.abbreviation)
+        ax.set_ylim(bottom=0)
+        ax.grid(alpha=0.3)
+    axes[0, 0].legend(fontsize=7)
+    axes.ravel()[-1].axis("off")
+    for ax in axes[-1]:
+        ax.set_xlabel("pinion rotation since entry [deg]")
+    for ax in axes[:, 0]:
+        ax.set_ylabel("tooth stiffness [N/(mm um)]")
+    fig.suptitle("Single-tooth stiffness of the pinion tooth (no Hertz term): potential energy vs finite elements")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def fmt(values, digits=2) -> list[str]:
+    return [f"{v:.{digits}f}" if np.isfinite(v) else "-" for v in values]
+
+
+def markdown(pair, data: dict) -> str:
+    settings = data["settings"]
+    lines = ["# Tooth stiffness: potential energy method against finite elements", "",
+             f"Generated by `tools/fem_stiffness_report.py` in {data['seconds']:.0f} s. FEM: "
+             "`drivetrain_model.tooth_fem` (gmsh + scikit-fem, P2 triangles); PEM: `drivetrain_model.mesh_stiffness`. "
+             "Both read the same `GearParameters` / `ToothProfile` outline and the same crack dataclasses of "
+             "`drivetrain_model.faults`.", "",
+             "## The finite-element model", "",
+             f"- One pinion tooth ({pair.pinion.teeth} teeth, m = {pair.pinion.module * 1e3:.0f} mm) on the full "
+             f"gear ring down to the bore (r = {pair.pinion.bore_radius * 1e3:.0f} mm), the bore fixed; neighbouring "
+             "teeth left out, as the cantilever model leaves them out. The outline is the PEM's: involute above the "
+             "base circle, the paper's straight segment below it, a sharp corner at the root circle (the fillet "
+             "variant is below).",
+             f"- Plane {settings['plane']}: the PEM's beam terms use E (bending, axial) and G (shear), i.e. the "
+             "plane-stress beam, so the comparison tests the beam idealisation rather than the constitutive "
+             "assumption. Plane strain is reported below for the healthy tooth.",
+             "- Cracks are slits: embedded in the mesh, their nodes duplicated so that the faces do not bond (tips "
+             "stay joined); a piece a crack cuts off from the bore is removed (TFF 3 spall, TFF 4, TIFF 2, TRF 4).",
+             f"- Load: unit force per unit face width along the line of action, an elliptical pressure over "
+             f"{settings['load_patch'] * 1e3:.1f} mm of flank centred on the contact point.",
+             "- Compliance and the Hertz part: the PEM counts all contact deformation in its constant Hertz term "
+             "(eq. 2) and keeps it unchanged by cracks. The FEM tooth compliance therefore excludes the local "
+             "deformation: on the healthy tooth it is the displacement along the force of the point where the line "
+             "of action meets the tooth centre line (the point the body term's u_f is measured to); the local part "
+             "(the load's own work-conjugate displacement less that) is defined once on the healthy tooth and "
+             "subtracted from the faulty tooth's load displacement. FEM compares with the PEM's bending + shear + "
+             "axial + body terms.",
+             f"- Mesh: {settings['tooth_element_size'] * 1e3:.2f} mm elements in the tooth, growing to "
+             f"{settings['body_element_size'] * 1e3:.1f} mm in the body.",
+             "- Positions: the middles of eight equal segments of the pinion's path of contact (the paper does not "
+             "say where its eight are); the curves use 24.", ""]
+    lines += ["## Mesh convergence", "",
+              "Tooth stiffness [N/(mm um)] at the eight positions for three element sizes, each half the last; "
+              "'change' is the largest relative change at any loaded position from the previous size.", "",
+              "| case | element [mm] | dofs | stiffness at positions 1-8 | change |", "|---|---|---|---|---|"]
+    for case, levels in data["convergence"].items():
+        previous = None
+        for level in levels:
+            change = "" if previous is None else f"{100 * largest_change(previous, level['fem']):.2f} %"
+            lines.append(f"| {case} | {level['size_mm']:.2f} | {level['dofs']} | "
+                         f"{' '.join(fmt(level['fem']))} | {change} |")
+            previous = level["fem"]
+    finest = max(largest_change(levels[-2]["fem"], levels[-1]["fem"]) for levels in data["convergence"].values())
+    lines += ["", f"Finest two levels: largest change {100 * finest:.2f} % (target < 1 %).", ""]
+    lines += ["## Comparison (FEM the reference, as in the paper's Tables 3-4)", "",
+              "Relative difference (PEM - FEM) / FEM in % at the eight positions; '0 / 0' where both say the "
+              "contact carries nothing.", "",
+              "| stage | " + " | ".join(f"pos {i + 1}" for i in range(8)) + " | max abs | paper's bound |",
+              "|---|" + "---|" * 10]
+    for fault in ALL_FAULTS:
+        entry = data["faults"][fault.abbreviation]
+        fem, pem = np.array(entry["fem"])[TABLE_INDEX], np.array(entry["pem"])[TABLE_INDEX]
+        cells = []
+        for f_, p_ in zip(fem, pem):
+            if f_ == 0 and p_ == 0:
+                cells.append("0 / 0")
+            elif f_ == 0 or p_ == 0:
+                cells.append(f"FEM {f_:.2f}, PEM {p_:.2f}")
+            else:
+                cells.append(f"{100 * (p_ - f_) / f_:+.1f}")
+        loaded = (fem > 0) & (pem > 0)
+        worst = float(np.max(np.abs(pem[loaded] / fem[loaded] - 1))) if loaded.any() else 0.0
+        b = bound(fault)
+        verdict = "-" if b is None else (f"{100 * b:.0f} %: {'met' if worst <= b else 'exceeded'}")
+        lines.append(f"| {fault.abbreviation} | " + " | ".join(cells) + f" | {100 * worst:.1f} % | {verdict} |")
+    lines += ["", "The crack models alone: the same difference for the stiffness *relative to the healthy tooth at the "
+              "same position* (PEM_fault/PEM_healthy against FEM_fault/FEM_healthy), which removes the healthy "
+              "offset every stage inherits:", "",
+              "| stage | " + " | ".join(f"pos {i + 1}" for i in range(8)) + " | max abs |", "|---|" + "---|" * 9]
+    fem_h = np.array(data["faults"]["healthy"]["fem"])[TABLE_INDEX]
+    pem_h = np.array(data["faults"]["healthy"]["pem"])[TABLE_INDEX]
+    for fault in ALL_FAULTS[1:]:
+        entry = data["faults"][fault.abbreviation]
+        fem, pem = np.array(entry["fem"])[TABLE_INDEX], np.array(entry["pem"])[TABLE_INDEX]
+        loaded = (fem > 0) & (pem > 0)
+        ratio = np.where(loaded, (pem / pem_h) / np.where(loaded, fem / fem_h, 1.0) - 1.0, np.nan)
+        worst = f"{100 * np.nanmax(np.abs(ratio)):.1f} %" if loaded.any() else "-"
+        lines.append(f"| {fault.abbreviation} | " + " | ".join("0 / 0" if not ok else f"{100 * r:+.1f}"
+                                                        for ok, r in zip(loaded, ratio)) + f" | {worst} |")
+    lines += ["", "Stiffness values [N/(mm um)], FEM / PEM:", "",
+              "| stage | " + " | ".join(f"pos {i + 1}" for i in range(8)) + " |", "|---|" + "---|" * 8]
+    for fault in ALL_FAULTS:
+        entry = data["faults"][fault.abbreviation]
+        fem, pem = np.array(entry["fem"])[TABLE_INDEX], np.array(entry["pem"])[TABLE_INDEX]
+        lines.append(f"| {fault.abbreviation} | " + " | ".join(f"{f_:.2f} / {p_:.2f}" for f_, p_ in zip(fem, pem)) + " |")
+    lines += ["", "![both curves per stage](stiffness_fem.png)", ""]
+    d = data["diagnostics"]
+    lines += ["## Where the healthy difference comes from", "",
+              "Healthy tooth at the eight positions [N/(mm um)] unless noted:", "",
+              "| quantity | " + " | ".join(f"pos {i + 1}" for i in range(8)) + " |", "|---|" + "---|" * 8,
+              "| FEM, bore fixed (the table's) | " + " | ".join(fmt(d["fem_bore"])) + " |",
+              "| PEM, bending + shear + axial + body | " + " | ".join(fmt(d["pem_total"])) + " |",
+              "| FEM, tooth clamped on its root chord | " + " | ".join(fmt(d["fem_clamped_root"])) + " |",
+              "| PEM, cantilever only (no body) | " + " | ".join(fmt(d["pem_cantilever"])) + " |",
+              "| body compliance [mm um/N]: FEM (bore - clamped) | " + " | ".join(fmt(d["fem_body_compliance"], 4))
+              + " |",
+              "| body compliance [mm um/N]: PEM (Sainsot) | " + " | ".join(fmt(d["pem_body_compliance"], 4)) + " |",
+              "| FEM, plane strain | " + " | ".join(fmt(d["fem_plane_strain"])) + " |",
+              "| FEM, root fillet 0.38 m | " + " | ".join(fmt(d["fem_fillet"])) + " |",
+              "| local contact part / PEM Hertz compliance [-] | " + " | ".join(fmt(d["local_over_hertz"])) + " |",
+              ""]
+    iso = data["iso"]
+    lines += ["## Against ISO 6336", "",
+              "Single stiffness of the pair at the pitch point [N/(mm um)]:", "",
+              "| | value |", "|---|---|",
+              f"| FEM pinion tooth | {iso['fem_pinion_tooth']:.2f} |",
+              f"| FEM gear tooth ({pair.gear.teeth} teeth, bore {pair.gear.bore_radius * 1e3:.0f} mm) | "
+              f"{iso['fem_gear_tooth']:.2f} |",
+              f"| Hertz term of the PEM (eq. 2), per unit width | {iso['hertz']:.2f} |",
+              f"| pair: FEM teeth + PEM Hertz in series | {iso['fem_pair']:.2f} |",
+              f"| pair: PEM | {iso['pem_pair']:.2f} |",
+              f"| ISO 6336-1 c' (C_M = 0.8, C_R = C_B = 1) | {iso['iso_c_prime']:.2f} |",
+              f"| ISO 6336-1 c'_th (theoretical) | {iso['iso_c_th']:.2f} |", ""]
+    lines += ["## What this says", ""] + data["findings"] + [""] + CAUSES + [""]
+    return "\n".join(lines)
+
+
+CAUSES = """## Causes, and which model to trust where
+
+Read with the tables above (numbers from this run; positions 1-8 as in the tables).
+
+- **The healthy offset (PEM 5-12 % softer)** is the cantilever, not the body: clamped on its root chord the FEM
+  tooth is 13-24 % stiffer than the PEM's bending + shear + axial terms, while Sainsot's body term matches the
+  FEM body within 1 % near the root and 13 % at the tip. A tooth 18 mm high on a 14 mm root is not slender; the
+  beam formulas with a shear factor of 1.2 overrate its compliance. The paper's Table 4 has 0.03-0.41 % at the
+  healthy-like positions 1-3 of TIFF 1, where we have 5-7 %: its FEM set-up (not described: support, plane,
+  how the contact part is removed) must sit closer to the beam model than ours. Every stage carries this offset
+  where its crack does not matter (TIFF 2 at positions 1-2, TFF 4 at 1-3), and it alone takes TIFF 2 past the
+  5 % bound: relative to healthy, TIFF 2 agrees within 1 % at positions 1-2. Trust the FEM.
+- **TFF 1 above d_6 (-15 to -26 %)**: for a load above the crack's upper end the PEM (eq. 12) keeps only the
+  unloaded side of the crack (h_x + h_1) between d_2 and d_6. The stage-1 crack is interior and closed at both
+  ends, so the ligament on the loaded side still carries: the FEM tooth is stiffer. The PEM's rule is a
+  conservative reading of an interior crack. Trust the FEM.
+- **TFF 3 at the tip (+95 %)**: the tip piece above the main crack hangs on the strip between the lower branch
+  and the unloaded flank. The PEM adds the sections h_x - h_2 and h_x + h_1 as if the load went straight down a
+  centred beam; in the FEM the load runs around the crack tip at d_1 through an eccentric strip and the piece is
+  about half as stiff. Trust the FEM. (The spalled positions 6-7 agree: both zero.)
+- **TFF 2 (within the paper's 20 %)**: the ligament near d_3 is as thin as the crack makes it; the difference
+  peaks at positions 6-7 (+10, -13 %), where the ligament thickness goes to zero, as the paper describes.
+  Relative to healthy the PEM's crack costs less stiffness than the FEM's at positions 5-8 (up to +23 %): the
+  healthy offset hides part of it. TFF 3-4 show about +11 % at position 5, just below the spall.
+- **TIFF 1 (-5 to -12 %)**: mostly the healthy offset; relative to healthy the two agree within 5.3 % (positions
+  6-7, where the PEM's crack costs less). Our FEM crack is the straight interior crack at gamma through the
+  centre line spanning d_7...d_8; the PEM replaces it by a narrowing 2h_x - 2h_1 for loads in that span and a
+  ligament 2h_0 for loads above d_8, numbers that do not follow from one crack shape. The PEM's h_0 was chosen
+  (issue 3) to reproduce the paper's words, not a geometry; the FEM is the better statement of a real crack, but
+  the paper's own crack shape is not given, so neither is a reference for the paper's curve.
+- **TIFF 2 at position 4 (FEM 21.5, PEM 0)**: the contact there (d = 8.89 mm) lies 0.09 mm above the plateau
+  d_9 = 8.8 mm where the segment broke away. The PEM's point load is on the lost segment; the FEM's 0.8 mm load
+  patch reaches below the crack mouth onto the tooth that remains, which carries it. The paper's Table 4 has
+  stage 2 at zero from position 4 on, which bounds d_9 below 8.89 mm (see `InteriorFatigueGeometry`).
+- **TRF 2-3 (-62 to +41 %)**: not in the paper's FEM check. The PEM's root crack (ref. [29], the limiting line)
+  removes, for every section below the crack's highest point, everything between the loaded flank and the line
+  through the crack tip; the real V-shaped crack removes much less for high contacts, so the PEM is far too soft
+  there (-40 to -62 %). For contacts low on the flank (positions 1-2 of stage 2) the load sits on the wedge above
+  the crack mouth, which bends locally, a mechanism the cantilever sections do not have: there the FEM is softer
+  (+20 to +41 %). Trust the FEM; the simulator's TRF 2-3 vibration is therefore stronger than this crack geometry
+  warrants (left as is: the PEM is the paper's model and the node graph follows the paper).
+- **Modelling choices** would widen the gap, not close it: plane strain (+5 to +8 %) and a real root fillet
+  (+8 to +12 %) make the FEM stiffer still. The pair's single stiffness at the pitch point, FEM teeth with the
+  PEM's Hertz term, is 10.7 N/(mm um) against ISO 6336's c' = 13.5 (c'_th = 16.9) and the PEM's 9.9: the FEM is
+  the closer, and plane strain plus fillet would bring it to about 12.3.
+""".splitlines()
+
+
+def findings(data: dict) -> list[str]:
+    """The report's conclusions, each computed from the numbers above."""
+    d, faults = data["diagnostics"], data["faults"]
+
+    def table(f):
+        e = faults[f.abbreviation]
+        return np.array(e["fem"])[TABLE_INDEX], np.array(e["pem"])[TABLE_INDEX]
+
+    fem_h, pem_h = table(Fault())
+    healthy_gap = pem_h / fem_h - 1
+    cant = np.array(d["pem_cantilever"]) / np.array(d["fem_clamped_root"]) - 1
+    body = np.array(d["pem_body_compliance"]) / np.array(d["fem_body_compliance"]) - 1
+    out = [f"- Healthy tooth: the PEM is {100 * -healthy_gap.max():.1f} to {100 * -healthy_gap.min():.1f} % softer "
+           "than the FEM, growing toward the tip. Split: the cantilever part alone (tooth clamped on its root "
+           f"chord) is {100 * -cant.max():.0f} to {100 * -cant.min():.0f} % softer in the PEM - the slender-beam "
+           "formulas (shear factor 1.2, plane sections) over-estimate the compliance of a tooth as short and thick "
+           "as this one (height/root thickness about 1.3); Sainsot's body compliance differs from the FEM body "
+           f"(bore-fixed less root-clamped) by {100 * body.min():+.0f} to {100 * body.max():+.0f} %. Every fault "
+           "stage inherits this offset where its crack does not matter."]
+    strain = np.array(d["fem_plane_strain"]) / fem_h - 1
+    fillet = np.array(d["fem_fillet"]) / fem_h - 1
+    out.append(f"- Modelling choices move the FEM further from the PEM, not closer: plane strain "
+               f"{100 * strain.min():+.1f} to {100 * strain.max():+.1f} %, a 0.38 m root fillet "
+               f"{100 * fillet.min():+.1f} to {100 * fillet.max():+.1f} %.")
+    local = np.array(d["local_over_hertz"])
+    out.append(f"- The local contact deformation the FEM excludes (surface to centre line, {data['settings']['load_patch'] * 1e3:.1f} "
+               f"mm patch) is {local.min():.2f} to {local.max():.2f} times the PEM's Hertz compliance of the whole "
+               "pair: the constant Hertz term of eq. (2) under-counts the contact part of a tooth pair; it depends "
+               "on the load spread and the reference depth, which the 2D Hertz law leaves undefined.")
+    for fault in ALL_FAULTS[1:]:
+        fem, pem = table(fault)
+        loaded = (fem > 0) & (pem > 0)
+        diff = pem[loaded] / fem[loaded] - 1
+        b = bound(fault)
+        zero_agree = int(np.sum((fem == 0) & (pem == 0)))
+        zero_disagree = int(np.sum((fem == 0) != (pem == 0)))
+        note = (f"{fault.abbreviation}: {100 * diff.min():+.1f} to {100 * diff.max():+.1f} % where loaded" if diff.size
+                else f"{fault.abbreviation}: no position carries load")
+        if zero_agree:
+            note += f"; both zero at {zero_agree} positions"
+        if zero_disagree:
+            note += f"; one zero where the other is not at {zero_disagree}"
+        if b is not None and diff.size:
+            note += f" (paper's bound {100 * b:.0f} %: {'met' if np.all(np.abs(diff) <= b) else 'exceeded'})"
+        out.append("  - " + note)
+    out.insert(3, "- Per stage (PEM against FEM at the eight positions):")
+    return out
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--out", type=Path, default=Path("docs"))
+    parser.add_argument("--size", type=float, default=0.1e-3, help="tooth element size of the table [m]")
+    parser.add_argument("--render-only", action="store_true",
+                        help="redraw the Markdown and PNG from the JSON in --out, without recomputing")
+    args = parser.parse_args()
+    pair = GearPairParameters()
+    if args.render_only:
+        data = json.loads((args.out / "stiffness_fem.json").read_text())
+        data["findings"] = findings(data)
+        figure(pair, data, args.out / "stiffness_fem.png")
+        (args.out / "stiffness_fem.md").write_text(markdown(pair, data))
+        return
+    start = time.perf_counter()
+    settings = FemSettings(tooth_element_size=args.size)
+    s = path_positions(pair, CURVE_POSITIONS)
+    data = {"settings": asdict(settings), "positions_m": s.tolist(), "table_index": TABLE_INDEX.tolist(),
+            "faults": {}}
+    healthy = ToothFEM(pair.pinion, pair.material, Fault(), settings)
+    for fault in ALL_FAULTS:
+        comparison = compare_with_pem(pair, fault, s, settings, healthy)
+        data["faults"][fault.abbreviation] = {"type": fault.type.value, "stage": fault.stage,
+                                       "fem": per_width(comparison.fem, pair).tolist(),
+                                       "pem": per_width(comparison.pem, pair).tolist()}
+        print(f"{fault.abbreviation}: done at {time.perf_counter() - start:.0f} s", flush=True)
+    data["convergence"] = convergence(pair, settings, s[TABLE_INDEX])
+    print(f"convergence: done at {time.perf_counter() - start:.0f} s", flush=True)
+    data["diagnostics"] = diagnostics(pair, settings, s[TABLE_INDEX])
+    data["iso"] = iso_comparison(pair, settings)
+    data["seconds"] = time.perf_counter() - start
+    data["findings"] = findings(data)
+    args.out.mkdir(parents=True, exist_ok=True)
+    (args.out / "stiffness_fem.json").write_text(json.dumps(data, indent=1) + "\n")
+    figure(pair, data, args.out / "stiffness_fem.png")
+    (args.out / "stiffness_fem.md").write_text(markdown(pair, data))
+    print(f"wrote {args.out / 'stiffness_fem.md'} in {data['seconds']:.0f} s")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,157 @@
+"""Run the graph's executables as real processes, talk to them as the ros2 CLI does, and collect what they
+publish (tests, benches, the demo and the bag recording)."""
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+import threading
+import time
+
+import rclpy
+from ament_index_python.packages import get_package_prefix
+from diagnostic_msgs.msg import DiagnosticArray
+from rclpy.context import Context
+from rclpy.executors import SingleThreadedExecutor
+
+from drivetrain_interfaces.msg import FaultReport, FaultState, WaveformBlock
+from drivetrain_ros import topics
+from drivetrain_ros.waveform import MalformedWaveform, from_msg
+
+
+def executable(package: str, name: str | None = None) -> str:
+    """Where `ros2 run <package> <name>` finds the executable (name defaults to the package's)."""
+    return os.path.join(get_package_prefix(package), "lib", package, name or package)
+
+
+_domains = iter(range(int(os.environ.get("ROS_DOMAIN_ID", "0")) + 1, 10**6))
+
+
+def fresh_domain() -> int:
+    """A DDS domain of its own for one graph, so that graphs in one test run never see each other."""
+    return next(_domains) % 230 + 1
+
+
+def domain_env(domain: int | None) -> dict:
+    env = dict(os.environ)
+    if domain is not None:
+        env["ROS_DOMAIN_ID"] = str(domain)
+    return env
+
+
+def start_node(package: str, domain: int | None = None, params_file: str | None = None,
+               executable_name: str | None = None, **params) -> subprocess.Popen:
+    args = [executable(package, executable_name)]
+    if params or params_file:
+        args.append("--ros-args")
+    if params_file:
+        args += ["--params-file", params_file]
+    if params:
+        for name, value in params.items():
+            text = "[" + ", ".join(map(str, value)) + "]" if isinstance(value, (list, tuple)) else value
+            args += ["-p", f"{name}:={text}"]
+    return subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                            env=domain_env(domain))
+
+
+def stop(proc: subprocess.Popen, timeout: float = 15.0) -> tuple[int, str]:
+    if proc.poll() is None:
+        proc.send_signal(subprocess.signal.SIGINT)
+    try:
+        out, _ = proc.communicate(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        out, _ = proc.communicate()
+        return -999, out
+    return proc.returncode, out
+
+
+def _parameter_tool(args: list[str], domain: int | None) -> dict:
+    run = subprocess.run([sys.executable, "-m", "drivetrain_lab.parameter_client", *args], capture_output=True,
+                         text=True, timeout=90, env=domain_env(domain))
+    lines = run.stdout.strip().splitlines()
+    if not lines:
+        raise RuntimeError(f"parameter_client {' '.join(args)} printed nothing (exit {run.returncode}):\n"
+                           f"{run.stderr}")
+    return json.loads(lines[-1])
+
+
+def set_parameters(node: str, domain: int | None = None, **params) -> dict:
+    """Set parameters from a third process (SetParametersAtomically); returns {"successful", "reason"}."""
+    return _parameter_tool([node] + [f"{k}:={v}" for k, v in params.items()], domain)
+
+
+def get_parameters(node: str, names, domain: int | None = None) -> dict:
+    """Parameter values from a third process: {name: value}, or {"error": ...} when the node does not answer."""
+    return _parameter_tool(["--get", node, *names], domain)
+
+
+class Collector:
+    """A node in its own context, spinning in a thread, keeping everything the graph publishes."""
+
+    def __init__(self, domain: int | None = None):
+        self.context = Context()
+        rclpy.init(context=self.context, domain_id=domain)
+        self.node = rclpy.create_node("test_collector", context=self.context)
+        self.lock = threading.RLock()
+        self.accel, self.motor_speed, self.fault_states, self.diagnostics, self.reports = [], [], [], [], []
+        for msgtype, name, store, waveform in (
+                (WaveformBlock, topics.GEAR_ACCELERATION, self.accel, True),
+                (WaveformBlock, topics.MOTOR_SPEED, self.motor_speed, True),
+                (FaultState, topics.GEAR_FAULT_STATE, self.fault_states, False),
+                (DiagnosticArray, topics.DIAGNOSTICS, self.diagnostics, False),
+                (FaultReport, topics.DETECTOR_REPORT, self.reports, False)):
+            self.node.create_subscription(msgtype, name, self._keep(store, waveform), topics.GRAPH_TOPICS[name].qos)
+        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+        self._thread = threading.Thread(target=self._spin, daemon=True)
+        self._running = True
+        self._thread.start()
+
+    def _keep(self, store, waveform=False):
+        def callback(msg):
+            try:
+                item = from_msg(msg) if waveform else msg
+            except MalformedWaveform:
+                return  # tests that publish malformed blocks look at the detector's answer, not at these
+            with self.lock:
+                store.append(item)
+        return callback
+
+    def _spin(self):
+        while self._running and self.context.ok():
+            self.executor.spin_once(timeout_sec=0.05)
+
+    def wait_for(self, predicate, timeout: float) -> bool:
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            with self.lock:
+                if predicate(self):
+                    return True
+            time.sleep(0.02)
+        return False
+
+    def recorded(self, topic: str) -> int:
+        """Messages of ``topic`` the recorder says it has written (from its /diagnostics)."""
+        key = f"messages {topics.absolute(topic)}"
+        counts = [int(v.value) for d in self.diagnostics for s in d.status if s.hardware_id == "bag_recorder"
+                  for v in s.values if v.key == key]
+        return max(counts, default=0)
+
+    def publishers_of(self, topic: str) -> int:
+        return self.node.count_publishers(topic)
+
+    def accel_samples_after(self) -> int:
+        return self.accel[-1].next_sample_index if self.accel else 0
+
+    def accel_seconds(self) -> float:
+        """Simulated time the accelerometer stream has reached [s]."""
+        return self.accel[-1].next_sample_index / self.accel[-1].sample_rate if self.accel else 0.0
+
+    def close(self):
+        self._running = False
+        self._thread.join(timeout=5)
+        self.executor.remove_node(self.node)
+        self.node.destroy_node()
+        rclpy.shutdown(context=self.context)

@@ -1,0 +1,99 @@
+"""Does the physics still produce the recorded bags? The oracle for changes that must not move it.
+
+The graph is lock-step and deterministic: a bag's accelerometer samples follow from the node parameters and
+the fault schedule its ground truth records (``gear/fault_state``). ``resimulate`` runs the offline
+co-simulation (the same exchange objects as the nodes) with that schedule and the nodes' default parameters;
+the committed bags were recorded with them. With two bags, ``compare`` sets the samples of one against the
+other (a bag re-recorded with ``bag_recording`` against the committed one).
+
+Usage: python -m drivetrain_lab.reproduction BAG [OTHER_BAG]   prints the largest differences; exit 1 if any
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+from dataclasses import dataclass
+
+import numpy as np
+
+from drivetrain_bags.bag import BagReport, read_messages
+from drivetrain_model.cosimulation import Cosimulation
+from drivetrain_model.faults import Fault
+from drivetrain_model.parameters import SensorParameters
+from drivetrain_ros import topics
+
+
+@dataclass(frozen=True)
+class RecordedRun:
+    first_sample: int  # accelerometer stream index of samples[0]
+    samples: np.ndarray  # (n, 4) [m/s^2], gap-free
+    sample_rate: float  # [Hz]
+    schedule: list[tuple[int, Fault]]  # (first accelerometer sample, fault), in stream order
+
+
+def read_run(path) -> RecordedRun:
+    accel, schedule = [], []
+    for item in read_messages(path, BagReport(str(path))):
+        if item.topic == topics.absolute(topics.GEAR_ACCELERATION):
+            accel.append(item.message)
+        elif item.topic == topics.absolute(topics.GEAR_FAULT_STATE):
+            m = item.message
+            schedule.append((int(m.first_sample_index), Fault(m.fault_type, int(m.stage))))
+    if not accel:
+        raise ValueError(f"{path} holds no {topics.GEAR_ACCELERATION}")
+    for a, b in zip(accel, accel[1:]):
+        if b.first_sample_index != a.first_sample_index + a.sample_count:
+            raise ValueError(f"{path}: the accelerometer stream has a gap at sample {a.first_sample_index}")
+    samples = np.concatenate([np.asarray(b.data).reshape(b.sample_count, -1) for b in accel])
+    return RecordedRun(int(accel[0].first_sample_index), samples, float(accel[0].sample_rate), sorted(schedule))
+
+
+def resimulate(run: RecordedRun, sensor: SensorParameters = SensorParameters()) -> np.ndarray:
+    """The samples the offline co-simulation gives for the run's span and fault schedule."""
+    if not run.schedule or run.schedule[0][0] != 0:
+        raise ValueError("the run's ground truth does not say which fault it started with")
+    sim = Cosimulation(fault=run.schedule[0][1], sensor=sensor)
+    changes = dict(run.schedule[1:])
+    end = run.first_sample + run.samples.shape[0]
+    produced = []
+    while sim.gears.next_sample < end:
+        if sim.gears.next_sample in changes:
+            sim.gears.request_fault(changes[sim.gears.next_sample])
+        produced.append(sim.advance(1).samples)
+    return np.concatenate(produced)[run.first_sample:end]
+
+
+def difference(a: np.ndarray, b: np.ndarray) -> tuple[float, float]:
+    """(largest absolute difference, that over the largest magnitude) of two equally shaped sample arrays."""
+    if a.shape != b.shape:
+        return float("inf"), float("inf")
+    worst = float(np.abs(a - b).max())
+    return worst, worst / float(np.abs(b).max())
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("bag")
+    parser.add_argument("other", nargs="?", help="a second bag to compare with, instead of the re-simulation")
+    args = parser.parse_args(argv)
+    run = read_run(args.bag)
+    if args.other:
+        other = read_run(args.other)
+        # a runtime change lands at the block the parameter request reached: compare up to the earlier one
+        last_change = [first for first, _ in run.schedule[1:] + other.schedule[1:]]
+        end = min([run.first_sample + run.samples.shape[0], other.first_sample + other.samples.shape[0]]
+                  + last_change)
+        start = max(run.first_sample, other.first_sample)
+        a = run.samples[start - run.first_sample:end - run.first_sample]
+        b = other.samples[start - other.first_sample:end - other.first_sample]
+        what = f"{args.bag} vs {args.other}, samples {start}-{end}"
+    else:
+        a, b = run.samples, resimulate(run)
+        what = f"{args.bag} vs the offline co-simulation, {a.shape[0]} samples"
+    absolute, relative = difference(a, b)
+    print(f"{what}: largest difference {absolute:.3g} m/s^2 ({relative:.3g} of the largest sample)")
+    return 0 if absolute == 0.0 else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,263 @@
+"""Tooth faults of the pinion as changes to the cantilever's cross-sections (the paper's Section 2).
+
+Every fault stage is a list of *meshing-position cases*: for a contact at distance ``d`` from the root (along
+the centre line), the case containing ``d`` says which sections of the tooth keep which thickness, or that
+the contact carries nothing (a spalled or broken-off part). One rule generates every case equation of the
+paper (eqs. 10-23): the load enters at the contact point and reaches the root through the material still
+attached to that point; a cracked section keeps only the thickness on that path. Only bending and shear
+see the cracks; Hertz, axial compression and the gear body stay as for the healthy tooth, as the paper says.
+
+Distances d_1 ... d_9 are the paper's (Figs. 6 and 11), x-coordinates in metres from the root. The defaults
+below are our choice: the paper gives no numbers, only the order of the points and the behaviour of the
+stiffness in words. They were chosen for the 21-tooth pinion of Table 2, whose single-pair zone lies at
+x = 8.5 ... 11.1 mm of the faulty tooth's height (18.3 mm): TFF stage 4 must keep the mesh (the spall starts
+above the single-pair zone, d_4 = 12 mm) and TIFF stage 2 must lose it (the break at d_9 = 8.8 mm lies in it).
+"""
+from __future__ import annotations
+
+import enum
+import math
+from dataclasses import dataclass, field
+from typing import Callable, Optional
+
+import numpy as np
+
+from .geometry import ToothProfile
+
+
+class FaultType(str, enum.Enum):
+    HEALTHY = "healthy"
+    ROOT_FRACTURE = "root_fracture"  # TRF
+    FLANK_FRACTURE = "flank_fracture"  # TFF
+    INTERIOR_FATIGUE = "interior_fatigue"  # TIFF
+
+    @property
+    def abbreviation(self) -> str:
+        """The paper's short name: TRF, TFF, TIFF (and "healthy")."""
+        return {"root_fracture": "TRF", "flank_fracture": "TFF", "interior_fatigue": "TIFF"}.get(self.value,
+                                                                                                 self.value)
+
+
+STAGES = {FaultType.HEALTHY: (0,), FaultType.ROOT_FRACTURE: (1, 2, 3, 4),
+          FaultType.FLANK_FRACTURE: (1, 2, 3, 4), FaultType.INTERIOR_FATIGUE: (1, 2)}
+
+
+# A section rule: full thickness t(x, h_x) over x_lo <= x < x_hi; outside all rules a section keeps 2 h_x.
+Thickness = Callable[[np.ndarray, np.ndarray], np.ndarray]
+
+
+@dataclass(frozen=True)
+class SectionRule:
+    x_lo: float
+    x_hi: float
+    thickness: Thickness
+
+
+@dataclass(frozen=True)
+class MeshingCase:
+    """Contacts with d_lo <= d < d_hi: sections follow ``rules``; ``rules is None`` means no load path."""
+
+    d_lo: float
+    d_hi: float
+    rules: Optional[tuple[SectionRule, ...]]
+    name: str
+
+
+@dataclass(frozen=True)
+class RootCrackGeometry:
+    """TRF, the 4-stage root crack of the paper's ref. [29].
+
+    A straight crack from the loaded flank at the root (x = 0) at ``angle`` to the centre line reaches the
+    centre line, then runs on to the opposite root; its progress is a fraction of that whole path. Sections
+    below the crack's highest point keep the thickness between the unloaded flank and the line through the
+    crack tip (the "limiting line" of Chen and Shao, ref. [6]); stage 4 is the broken tooth.
+    """
+
+    angle: float = math.radians(45.0)  # [rad]
+    path_fractions: tuple[float, float, float] = (0.25, 0.5, 0.75)  # stages 1-3 [-]; stage 4 is 1
+
+
+@dataclass(frozen=True)
+class FlankFractureGeometry:
+    """TFF (Figs. 4-6). The main crack is a polyline through the centre-line point x = d_2.
+
+    Upper branch: toward the loaded flank at ``gamma`` to the centre line, at h_1 = (x - d_2) tan(gamma) from it;
+    it ends inside the tooth at d_6 in stage 1 and meets the loaded flank at d_3 (derived) from stage 2 on.
+    Lower branch: from d_2 toward the unloaded flank, at h_2 = (d_2 - x) tan(beta); it ends inside the tooth at
+    the base-circle height d_1 in stage 3 and reaches the unloaded flank at d_5 < d_1 (derived) in stage 4.
+    Secondary crack: parallel to the tip circle from the loaded flank at d_4; from stage 3 the piece between
+    d_4 and d_3 has spalled.
+    """
+
+    d2: float = 7.0e-3  # [m] main crack on the centre line
+    gamma: float = math.radians(26.0)  # [rad] upper branch to the centre line
+    beta: float = math.radians(60.0)  # [rad] lower branch to the centre line
+    d4: float = 12.0e-3  # [m] secondary crack on the loaded flank
+    d6: float = 12.5e-3  # [m] stage-1 end of the upper branch
+
+
+@dataclass(frozen=True)
+class InteriorFatigueGeometry:
+    """TIFF (Figs. 9-11): an interior crack nearly parallel to the tip circle at about half tooth height.
+
+    Stage 1 narrows the sections between d_7 and d_8 by 2 h_1, h_1 = (d_8 - x) tan(gamma), for a load in that
+    span, and leaves a ligament 2 h_0 there for a load above d_8. Stage 2: the segment above the plateau at
+    d_9 has broken away.
+    """
+
+    # [m] the crack spans d_7..d_8 from just above the stage-2 plateau d_9 (Fig. 11 orders d_9 < d_7 < d_8)
+    d7: float = 8.85e-3
+    d8: float = 11.0e-3  # [m]
+    gamma: float = math.radians(67.0)  # [rad] crack flank to the centre line (nearly transverse)
+    # [m] half ligament across d_7..d_8 for a load above d_8: about 0.75 h_x(d_8). With it the stiffness
+    # partly recovers after d_8 (ratio to healthy 0.979 just below d_8, 0.990 just above), as the paper's
+    # text after eq. (23) says; a ligament thinner than about 0.6 h_x would make it stay level or fall.
+    h0: float = 4.5e-3
+    # [m] stage-2 fracture plateau on the loaded flank. The paper puts it at "half tooth height" (9.15 mm
+    # here) and Table 4 has stage 2 carrying at its position 3 (d = 7.50 mm) and nothing at position 4
+    # (8.89 mm): 8.8 mm is the closest to half height that Table 4 allows. It lies past the end of the
+    # two-pair zone (8.47 mm), so the tooth breaks while carrying alone. A plateau inside the two-pair zone
+    # (8.0 mm) throws the pinion into the free flight harder: TIFF 2 then vibrates 5-7 % more than TRF 4,
+    # against the paper's Fig. 19 (TRF 4 > TIFF 2).
+    d9: float = 8.8e-3
+
+
+@dataclass(frozen=True)
+class Fault:
+    """A fault on pinion tooth 0: its type, its stage and the crack geometry of each type."""
+
+    type: FaultType = FaultType.HEALTHY
+    stage: int = 0
+    root_crack: RootCrackGeometry = field(default_factory=RootCrackGeometry)
+    flank_fracture: FlankFractureGeometry = field(default_factory=FlankFractureGeometry)
+    interior_fatigue: InteriorFatigueGeometry = field(default_factory=InteriorFatigueGeometry)
+
+    @property
+    def abbreviation(self) -> str:
+        """The paper's short form: "TRF 3", "healthy"."""
+        return self.type.abbreviation + ("" if self.type is FaultType.HEALTHY else f" {self.stage}")
+
+    def __post_init__(self):
+        object.__setattr__(self, "type", FaultType(self.type))
+        allowed = STAGES[self.type]
+        if self.stage not in allowed:
+            raise ValueError(f"{self.type.value} has stages {', '.join(map(str, allowed))}; got {self.stage}")
+
+
+ALL_FAULTS = (Fault(),) + tuple(Fault(t, s) for t in FaultType if t is not FaultType.HEALTHY for s in STAGES[t])
+
+
+def _solve_crossing(f: Callable[[float], float], lo: float, hi: float, what: str) -> float:
+    """Root of a function that changes sign once on [lo, hi] (bisection: robust, 60 steps)."""
+    flo, fhi = f(lo), f(hi)
+    if flo * fhi > 0:
+        raise ValueError(f"crack geometry: {what} does not happen between x = {lo * 1e3:.2f} and {hi * 1e3:.2f} mm")
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        if f(mid) * flo > 0:
+            lo, flo = mid, f(mid)
+        else:
+            hi = mid
+    return 0.5 * (lo + hi)
+
+
+def meshing_cases(fault: Fault, profile: ToothProfile) -> list[MeshingCase]:
+    """The paper's meshing-position cases of ``fault`` on the tooth ``profile``, covering [0, tip]."""
+    tip = profile.x_tip + 1e-9
+    if fault.type is FaultType.HEALTHY:
+        return [MeshingCase(0.0, tip, (), "healthy")]
+    builder = {FaultType.ROOT_FRACTURE: _root_fracture_cases, FaultType.FLANK_FRACTURE: _flank_fracture_cases,
+               FaultType.INTERIOR_FATIGUE: _interior_fatigue_cases}[fault.type]
+    return builder(fault, profile, tip)
+
+
+def _root_fracture_cases(fault: Fault, profile: ToothProfile, tip: float) -> list[MeshingCase]:
+    if fault.stage == 4:
+        return [MeshingCase(0.0, tip, None, "TRF 4: tooth broken off")]
+    geo = fault.root_crack
+    f = geo.path_fractions[fault.stage - 1]
+    h0 = float(profile.half_thickness(0.0))
+    cot = 1.0 / math.tan(geo.angle)
+    if f <= 0.5:  # still on the way to the centre line
+        y_tip, x_peak = h0 * (1.0 - 2.0 * f), 2.0 * f * h0 * cot
+    else:  # past it, toward the opposite root
+        y_tip, x_peak = -h0 * (2.0 * f - 1.0), h0 * cot
+    rule = SectionRule(0.0, x_peak, lambda x, h: h + y_tip)
+    return [MeshingCase(0.0, tip, (rule,), f"TRF {fault.stage}")]
+
+
+def flank_fracture_points(geo: FlankFractureGeometry, profile: ToothProfile) -> dict[str, float]:
+    """d_1 ... d_6 of the flank fracture on this tooth, with the derived ones (d_3, d_5) solved for."""
+    hx = profile.half_thickness
+    d1 = profile.d1
+    tg, tb = math.tan(geo.gamma), math.tan(geo.beta)
+    d3 = _solve_crossing(lambda x: (x - geo.d2) * tg - float(hx(x)), geo.d2, profile.x_tip,
+                         "the upper branch meeting the loaded flank")
+    d5 = _solve_crossing(lambda x: (geo.d2 - x) * tb - float(hx(x)), 0.0, geo.d2,
+                         "the lower branch meeting the unloaded flank")
+    points = {"d1": d1, "d2": geo.d2, "d3": d3, "d4": geo.d4, "d5": d5, "d6": geo.d6}
+    order = ["d5", "d1", "d2", "d4", "d6", "d3"]
+    values = [points[k] for k in order]
+    if not all(a < b for a, b in zip(values, values[1:])) or d3 >= profile.x_tip:
+        raise ValueError("flank fracture geometry must satisfy d5 < d1 < d2 < d4 < d6 < d3 < tip, got "
+                         + ", ".join(f"{k} = {points[k] * 1e3:.2f} mm" for k in order))
+    return points
+
+
+def _flank_fracture_cases(fault: Fault, profile: ToothProfile, tip: float) -> list[MeshingCase]:
+    geo = fault.flank_fracture
+    p = flank_fracture_points(geo, profile)
+    tg, tb, d2 = math.tan(geo.gamma), math.tan(geo.beta), geo.d2
+    inf = math.inf
+
+    def h1(x):  # upper branch's distance from the centre line
+        return (x - d2) * tg
+
+    def h2(x):  # lower branch's distance from the centre line
+        return (d2 - x) * tb
+
+    ligament = lambda x, h: h - h1(x)  # noqa: E731  between the upper branch and the loaded flank
+    behind_upper = lambda x, h: h + h1(x)  # noqa: E731  unloaded side of the upper branch
+    beside_lower = lambda x, h: h + h2(x)  # noqa: E731  loaded side of the lower branch
+    strip_lower = lambda x, h: h - h2(x)  # noqa: E731  between the lower branch and the unloaded flank
+    s = fault.stage
+    if s == 1:  # eqs. (10)-(12)
+        return [MeshingCase(0.0, d2, (), "TFF 1 case 1"),
+                MeshingCase(d2, p["d6"], (SectionRule(d2, inf, ligament),), "TFF 1 case 2"),
+                MeshingCase(p["d6"], tip, (SectionRule(d2, p["d6"], behind_upper),), "TFF 1 case 3")]
+    if s == 2:  # eqs. (13)-(15); the secondary crack does not yet change a load path
+        return [MeshingCase(0.0, d2, (), "TFF 2 case 1"),
+                MeshingCase(d2, p["d3"], (SectionRule(d2, inf, ligament),), "TFF 2 case 2"),
+                MeshingCase(p["d3"], tip, (SectionRule(d2, p["d3"], behind_upper),), "TFF 2 case 3")]
+    lower_end = p["d1"] if s == 3 else p["d5"]
+    below = SectionRule(lower_end, d2, beside_lower)
+    if s == 3:  # eqs. (16)-(18)
+        return [MeshingCase(0.0, d2, (below,), "TFF 3 case 1"),
+                MeshingCase(d2, p["d4"], (below, SectionRule(d2, inf, ligament)), "TFF 3 case 2"),
+                MeshingCase(p["d4"], p["d3"], None, "TFF 3 case 3: spalled"),
+                MeshingCase(p["d3"], tip, (SectionRule(lower_end, d2, strip_lower),
+                                           SectionRule(d2, p["d3"], behind_upper)), "TFF 3 case 4")]
+    # s == 4, eqs. (19)-(20): everything above the main crack is gone
+    return [MeshingCase(0.0, d2, (below,), "TFF 4 case 1"),
+            MeshingCase(d2, p["d4"], (below, SectionRule(d2, inf, ligament)), "TFF 4 case 2"),
+            MeshingCase(p["d4"], tip, None, "TFF 4 case 3: fractured")]
+
+
+def _interior_fatigue_cases(fault: Fault, profile: ToothProfile, tip: float) -> list[MeshingCase]:
+    geo = fault.interior_fatigue
+    hx = profile.half_thickness
+    if not (geo.d9 < geo.d7 < geo.d8 < profile.x_tip):
+        raise ValueError(f"interior fatigue geometry must satisfy d9 < d7 < d8 < tip, got d9 = {geo.d9 * 1e3:.2f}, "
+                         f"d7 = {geo.d7 * 1e3:.2f}, d8 = {geo.d8 * 1e3:.2f} mm")
+    tg = math.tan(geo.gamma)
+    if (geo.d8 - geo.d7) * tg >= float(hx(geo.d7)) or geo.h0 >= float(hx(geo.d8)):
+        raise ValueError("interior fatigue crack wider than the tooth: need (d8 - d7) tan(gamma) < h_x(d7) "
+                         "and h0 < h_x(d8)")
+    if fault.stage == 2:
+        return [MeshingCase(0.0, geo.d9, (), "TIFF 2 case 1"),
+                MeshingCase(geo.d9, tip, None, "TIFF 2 case 2: segment broken away")]
+    narrowed = SectionRule(geo.d7, math.inf, lambda x, h: 2.0 * h - 2.0 * (geo.d8 - x) * tg)
+    ligament = SectionRule(geo.d7, geo.d8, lambda x, h: np.full_like(x, 2.0 * geo.h0))
+    return [MeshingCase(0.0, geo.d7, (), "TIFF 1 case 1"),
+            MeshingCase(geo.d7, geo.d8, (narrowed,), "TIFF 1 case 2"),
+            MeshingCase(geo.d8, tip, (ligament,), "TIFF 1 case 3")]

@@ -1,0 +1,159 @@
+"""The 6-DOF translational-torsional spur gear pair of the paper's eqs. (27)-(28), and the coupled drivetrain.
+
+Conventions (docs/model_parameters.md): both rotations are positive in the sense that compresses the mesh, so the
+driven gear turns with theta_2 decreasing and its physical speed is -omega_2; the lever arms on the line of
+action are the base radii. The mesh force is k(theta_1) delta + c d(delta)/dt while the teeth touch
+(delta > 0 and a tooth pair able to carry load, k > 0), never pulling (clipped at 0), and zero otherwise: the
+fault stages whose stiffness vanishes produce real contact loss. The stiffness is looked up by the pinion's
+angle, not by time, so start-up and speed changes stay right.
+
+The pinion shaft carries the motor rotor rigidly: its inertia is J_1 plus the rotor's, its friction is the
+motor's. The load on gear 2 is a passive brake torque T_L: it opposes the gear's rotation and fades in
+linearly below ``load_fade_speed`` so that it never drives the drivetrain backwards at standstill.
+
+One kernel integrates two configurations with the same equations and the same fixed-step RK4:
+``GEAR_ONLY`` (torque given per step: the co-simulation's gear side), ``COUPLED`` (motor and gears together:
+the reference run).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .geometry import GearPairParameters
+from .induction_motor import motor_derivatives
+from .inverter import advance_supply, step_voltage
+from .jit import kernel
+from .parameters import GearDynamicsParameters, MotorParameters
+
+# Layout of the drivetrain state vector: motor fluxes first, then the gear pair (positions, velocities).
+X1, Y1, TH1, X2, Y2, TH2, VX1, VY1, W1, VX2, VY2, W2 = range(4, 16)
+STATE_SIZE = 16
+# Per-step outputs of the kernel
+OUT_AX1, OUT_AY1, OUT_AX2, OUT_AY2, OUT_FORCE, OUT_TORQUE, OUT_SPEED = range(7)
+OUTPUT_SIZE = 7
+GEAR_ONLY, COUPLED = 0, 1
+
+
+def gear_parameter_array(p: GearDynamicsParameters, motor: MotorParameters, pair: GearPairParameters) -> np.ndarray:
+    """The kernel's parameters; the pinion shaft carries the motor rotor (its inertia and friction)."""
+    alpha = pair.pinion.pressure_angle
+    return np.array([p.pinion_mass, p.gear_mass, p.pinion_inertia + motor.rotor_inertia, p.gear_inertia,
+                     p.bearing_stiffness, p.bearing_damping, p.mesh_damping, pair.pinion.base_radius,
+                     pair.gear.base_radius, math.sin(alpha), math.cos(alpha), motor.friction, p.load_fade_speed,
+                     p.load_ramp], dtype=np.float64)
+
+
+G_M1, G_M2, G_J1, G_J2, G_KB, G_CB, G_CM, G_RB1, G_RB2, G_SIN, G_COS, G_FRIC, G_FADE, G_RAMP = range(14)
+
+
+@kernel
+def mesh_stiffness_at(table, angle):
+    """Periodic linear interpolation of a uniform table over one pinion revolution."""
+    n = table.shape[0]
+    pos = (angle % (2.0 * math.pi)) / (2.0 * math.pi) * n
+    i = int(pos)
+    frac = pos - i
+    i = i % n
+    return table[i] * (1.0 - frac) + table[(i + 1) % n] * frac
+
+
+@kernel
+def gear_derivatives(gp, table, y, torque, load, dy, aux):
+    """Eqs. (27)-(28): writes d(gear state)/dt into dy[4:16]; aux gets (mesh force, torque)."""
+    s, c = gp[G_SIN], gp[G_COS]
+    delta = (y[X2] - y[X1]) * s + (y[Y2] - y[Y1]) * c + gp[G_RB1] * y[TH1] + gp[G_RB2] * y[TH2]
+    ddelta = (y[VX2] - y[VX1]) * s + (y[VY2] - y[VY1]) * c + gp[G_RB1] * y[W1] + gp[G_RB2] * y[W2]
+    k = mesh_stiffness_at(table, y[TH1])
+    force = 0.0
+    if delta > 0.0 and k > 0.0:
+        force = max(0.0, k * delta + gp[G_CM] * ddelta)
+    # passive brake on gear 2: opposes its physical rotation (-omega_2), fading in near standstill
+    fade = min(1.0, max(-1.0, -y[W2] / gp[G_FADE]))
+    brake = load * fade
+    kb, cb = gp[G_KB], gp[G_CB]
+    for i in range(6):
+        dy[X1 + i] = y[VX1 + i]
+    dy[VX1] = (force * s - kb * y[X1] - cb * y[VX1]) / gp[G_M1]
+    dy[VY1] = (force * c - kb * y[Y1] - cb * y[VY1]) / gp[G_M1]
+    dy[W1] = (torque - gp[G_FRIC] * y[W1] - force * gp[G_RB1]) / gp[G_J1]
+    dy[VX2] = (-force * s - kb * y[X2] - cb * y[VX2]) / gp[G_M2]
+    dy[VY2] = (-force * c - kb * y[Y2] - cb * y[VY2]) / gp[G_M2]
+    dy[W2] = (brake - force * gp[G_RB2]) / gp[G_J2]
+    aux[0] = force
+    aux[1] = torque
+
+
+@kernel
+def drivetrain_derivatives(mode, mp, gp, table, y, u_ds, u_qs, torque_in, load, dy, aux):
+    if mode == COUPLED:
+        d = motor_derivatives(mp, y[0], y[1], y[2], y[3], u_ds, u_qs, y[W1])
+        dy[0], dy[1], dy[2], dy[3] = d[0], d[1], d[2], d[3]
+        torque = d[4]
+    else:
+        dy[0] = dy[1] = dy[2] = dy[3] = 0.0
+        torque = torque_in
+    gear_derivatives(gp, table, y, torque, load, dy, aux)
+
+
+@kernel
+def drivetrain_block(mode, mp, ip, gp, table, y, supply, load_state, first_step, n, dt, torque_in, out):
+    """Advance the drivetrain state ``y`` in place by n RK4 steps of dt.
+
+    supply: [angle, frequency, target] of the inverter (COUPLED only), updated in place.
+    load_state: [present load torque, setpoint], updated in place (the load ramps to its setpoint).
+    torque_in: motor torque per step (GEAR_ONLY). out[k] gets the accelerations of both gear centres, the
+    mesh force and the motor torque at the end of step k, and the pinion speed.
+    """
+    m = y.shape[0]
+    k1 = np.empty(m)
+    k2 = np.empty(m)
+    k3 = np.empty(m)
+    k4 = np.empty(m)
+    tmp = np.empty(m)
+    aux = np.empty(2)
+    u_ds, u_qs = _step_input(mode, ip, supply, first_step, dt)
+    drivetrain_derivatives(mode, mp, gp, table, y, u_ds, u_qs, torque_in[0], load_state[0], k1, aux)
+    for step in range(n):
+        tq = torque_in[step]
+        load = load_state[0]
+        for i in range(m):
+            tmp[i] = y[i] + 0.5 * dt * k1[i]
+        drivetrain_derivatives(mode, mp, gp, table, tmp, u_ds, u_qs, tq, load, k2, aux)
+        for i in range(m):
+            tmp[i] = y[i] + 0.5 * dt * k2[i]
+        drivetrain_derivatives(mode, mp, gp, table, tmp, u_ds, u_qs, tq, load, k3, aux)
+        for i in range(m):
+            tmp[i] = y[i] + dt * k3[i]
+        drivetrain_derivatives(mode, mp, gp, table, tmp, u_ds, u_qs, tq, load, k4, aux)
+        for i in range(m):
+            y[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+        if mode == COUPLED:
+            supply[0], supply[1] = advance_supply(ip, dt, supply[0], supply[1], supply[2])
+        ramp = gp[G_RAMP] * dt
+        if load_state[0] < load_state[1]:
+            load_state[0] = min(load_state[1], load_state[0] + ramp)
+        elif load_state[0] > load_state[1]:
+            load_state[0] = max(load_state[1], load_state[0] - ramp)
+        # The derivative at the end of this step is the next step's first RK4 stage (with the next step's
+        # inputs; the accelerations and the mesh force do not depend on them). It also gives the outputs:
+        # the accelerations of both gear centres, what an accelerometer on each bearing housing senses.
+        nxt = min(step + 1, n - 1)
+        u_ds, u_qs = _step_input(mode, ip, supply, first_step + step + 1, dt)
+        drivetrain_derivatives(mode, mp, gp, table, y, u_ds, u_qs, torque_in[nxt], load_state[0], k1, aux)
+        out[step, OUT_AX1] = k1[VX1]
+        out[step, OUT_AY1] = k1[VY1]
+        out[step, OUT_AX2] = k1[VX2]
+        out[step, OUT_AY2] = k1[VY2]
+        out[step, OUT_FORCE] = aux[0]
+        out[step, OUT_TORQUE] = aux[1] if mode == COUPLED else tq
+        out[step, OUT_SPEED] = y[W1]
+
+
+@kernel
+def _step_input(mode, ip, supply, step, dt):
+    """The inverter's average voltage over integration step ``step`` (COUPLED only)."""
+    if mode == COUPLED:
+        return step_voltage(ip, step * dt, dt, supply[0], supply[1])
+    return 0.0, 0.0

@@ -1,0 +1,127 @@
+"""Three-phase voltage source inverter: constant V/f with boost, sinusoidal PWM against a triangular carrier.
+
+Readings of Table 5 (docs/model_parameters.md): U = U_0 + (U_N - U_0) f / f_N is the line-to-line RMS voltage
+the V/f law asks for; the carrier is a 2500 Hz triangle of amplitude 500 V and the phase references, in
+volts, are compared with it directly, i.e. a 1000 V DC link with each leg at +-V_dc/2. At 60 Hz the phase
+reference peak is 460 sqrt(2/3) = 375.6 V, a modulation index of 0.75.
+
+Each leg (two switches) connects its phase to +V_dc/2 when the reference is above the carrier, to -V_dc/2
+otherwise; the Y-connected motor sees the leg voltages less their common mode. The models integrate with a
+fixed step, so the inverter returns the *average* phase voltage over each step, with each leg's switching
+instants inside the step solved for exactly: the flux, an integral of the voltage, then sees every pulse
+with its true width, whatever the step.
+
+The ``sine`` supply (``pwm=False``) is the ideal sinusoidal source of the same V/f law, for validating the
+motor model against its steady-state equivalent circuit.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .jit import kernel
+from .parameters import InverterParameters
+
+TWO_PI = 2.0 * math.pi
+
+
+def inverter_array(p: InverterParameters) -> np.ndarray:
+    """The kernels' view of the inverter parameters (indexed by the I_* constants)."""
+    return np.array([p.rated_voltage, p.rated_frequency, p.boost_voltage, p.carrier_amplitude,
+                     p.carrier_frequency, p.frequency_ramp, 1.0 if p.pwm else 0.0], dtype=np.float64)
+
+
+def phase_peak_voltage(p: InverterParameters, frequency: float) -> float:
+    """Peak of the phase reference voltage [V] that the V/f law asks for at ``frequency``."""
+    return float(phase_peak(inverter_array(p), frequency))
+
+
+# Indices into inverter_array()
+I_UN, I_FN, I_U0, I_AC, I_FC, I_RAMP, I_PWM = range(7)
+
+
+@kernel
+def phase_peak(ip, frequency):
+    """The V/f law with boost, U = U_0 + (U_N - U_0) f / f_N (line RMS), as a phase peak voltage [V]."""
+    line_rms = ip[I_U0] + (ip[I_UN] - ip[I_U0]) * frequency / ip[I_FN]
+    return line_rms * math.sqrt(2.0 / 3.0)
+
+
+@kernel
+def carrier(t, amplitude, frequency):
+    """Symmetric triangle, +amplitude at t = 0 (and at every whole carrier period)."""
+    phase = t * frequency - math.floor(t * frequency)
+    return amplitude * (4.0 * abs(phase - 0.5) - 1.0)
+
+
+@kernel
+def _fraction_positive(g0, g1):
+    """Fraction of [0, 1] on which the linear function from g0 to g1 is positive."""
+    if g0 > 0.0 and g1 > 0.0:
+        return 1.0
+    if g0 <= 0.0 and g1 <= 0.0:
+        return 0.0
+    crossing = g0 / (g0 - g1)
+    return crossing if g0 > 0.0 else 1.0 - crossing
+
+
+@kernel
+def _leg_high_time(r0, r1, t0, t1, ip):
+    """Time within [t0, t1] that a leg with reference r0 -> r1 (linear) sits above the carrier.
+
+    The carrier is linear between its vertices; a step (at most 1/8 of a carrier period long) contains at
+    most one vertex, where the interval is split. Exact for a linear reference.
+    """
+    fc = ip[I_FC]
+    amplitude = ip[I_AC]
+    vertex = (math.floor(t0 * fc * 2.0) + 1.0) / (2.0 * fc)  # next carrier peak or trough after t0
+    if vertex >= t1:
+        return (t1 - t0) * _fraction_positive(r0 - carrier(t0, amplitude, fc), r1 - carrier(t1, amplitude, fc))
+    rv = r0 + (r1 - r0) * (vertex - t0) / (t1 - t0)
+    cv = carrier(vertex, amplitude, fc)
+    first = (vertex - t0) * _fraction_positive(r0 - carrier(t0, amplitude, fc), rv - cv)
+    return first + (t1 - vertex) * _fraction_positive(rv - cv, r1 - carrier(t1, amplitude, fc))
+
+
+@kernel
+def step_voltage(ip, t, dt, theta, frequency):
+    """Average stator voltage (alpha, beta) over [t, t + dt] for a reference at angle ``theta`` at t.
+
+    The phase references are linear within a step (the error of that is below 1e-6 of their amplitude
+    for a 10 us step at 60 Hz), so each leg's on-time against the carrier is computed exactly.
+    Amplitude-invariant Clarke transform, so that eq. (26) keeps its factor 1.5.
+    """
+    peak = phase_peak(ip, frequency)
+    theta1 = theta + TWO_PI * frequency * dt
+    s0, c0 = math.sin(theta), math.cos(theta)
+    s1, c1 = math.sin(theta1), math.cos(theta1)
+    h = math.sqrt(3.0) / 2.0
+    # sin(x - 2 pi/3) = -sin x / 2 - h cos x ; sin(x + 2 pi/3) = -sin x / 2 + h cos x
+    ra0, rb0, rc0 = peak * s0, peak * (-0.5 * s0 - h * c0), peak * (-0.5 * s0 + h * c0)
+    ra1, rb1, rc1 = peak * s1, peak * (-0.5 * s1 - h * c1), peak * (-0.5 * s1 + h * c1)
+    if ip[I_PWM] > 0.5:
+        half_dc = ip[I_AC]
+        t1 = t + dt
+        la = half_dc * (2.0 * _leg_high_time(ra0, ra1, t, t1, ip) / dt - 1.0)
+        lb = half_dc * (2.0 * _leg_high_time(rb0, rb1, t, t1, ip) / dt - 1.0)
+        lc = half_dc * (2.0 * _leg_high_time(rc0, rc1, t, t1, ip) / dt - 1.0)
+        common = (la + lb + lc) / 3.0
+        va, vb, vc = la - common, lb - common, lc - common
+    else:
+        va, vb, vc = 0.5 * (ra0 + ra1), 0.5 * (rb0 + rb1), 0.5 * (rc0 + rc1)
+    return (2.0 / 3.0) * (va - 0.5 * vb - 0.5 * vc), (vb - vc) / math.sqrt(3.0)
+
+
+@kernel
+def advance_supply(ip, dt, theta, frequency, target):
+    """Reference angle and frequency after one step; the frequency ramps toward its setpoint."""
+    theta = theta + TWO_PI * frequency * dt
+    if theta > TWO_PI:
+        theta -= TWO_PI
+    ramp = ip[I_RAMP] * dt
+    if frequency < target:
+        frequency = min(target, frequency + ramp)
+    elif frequency > target:
+        frequency = max(target, frequency - ramp)
+    return theta, frequency

@@ -1,0 +1,65 @@
+"""The graph's topics: name, message type and QoS of each, defined once for publishers, subscribers and bags.
+
+Names are relative, so that a namespace moves the whole graph; /clock and /diagnostics are the standard
+absolute ones. A bag stores the resolved name (``absolute``).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from rclpy.qos import QoSProfile
+
+from .qos import EXCHANGE, STATE, STREAM
+
+MOTOR_TORQUE = "motor/torque"  # WaveformBlock, electromagnetic torque [N*m] per integration step
+MOTOR_SPEED = "motor/speed"  # WaveformBlock, rotor speed [rad/s] at 1 kHz
+MOTOR_JOINT_STATE = "motor/joint_state"  # sensor_msgs/JointState of the motor shaft
+# WaveformBlock, one sample per torque block: the block's mean pinion speed [rad/s] and mesh torque [N*m]
+GEAR_SHAFT_SPEED = "gear/shaft_speed"
+GEAR_ACCELERATION = "gear/acceleration"  # WaveformBlock, bearing-housing accelerations [m/s^2]
+GEAR_FAULT_STATE = "gear/fault_state"  # FaultState, ground truth, latched
+DETECTOR_REPORT = "detector/report"  # FaultReport
+CLOCK = "/clock"
+DIAGNOSTICS = "/diagnostics"
+
+# Channels of the WaveformBlock streams
+ACCELERATION_CHANNELS = ("pinion_accel_x", "pinion_accel_y", "gear_accel_x", "gear_accel_y")  # [m/s^2]
+SHAFT_CHANNELS = ("pinion_speed", "pinion_mesh_torque")  # [rad/s], [N*m]
+TORQUE_CHANNELS = ("electromagnetic_torque",)  # [N*m]
+SPEED_CHANNELS = ("rotor_speed",)  # [rad/s]
+
+
+@dataclass(frozen=True)
+class Topic:
+    name: str
+    msgtype: str  # "package/msg/Name"
+    qos: QoSProfile | int
+
+    @property
+    def latched(self) -> bool:
+        return self.qos is STATE
+
+
+GRAPH_TOPICS = {topic.name: topic for topic in (
+    Topic(MOTOR_TORQUE, "drivetrain_interfaces/msg/WaveformBlock", EXCHANGE),
+    Topic(MOTOR_SPEED, "drivetrain_interfaces/msg/WaveformBlock", STREAM),
+    Topic(MOTOR_JOINT_STATE, "sensor_msgs/msg/JointState", 100),
+    Topic(GEAR_SHAFT_SPEED, "drivetrain_interfaces/msg/WaveformBlock", EXCHANGE),
+    Topic(GEAR_ACCELERATION, "drivetrain_interfaces/msg/WaveformBlock", STREAM),
+    Topic(GEAR_FAULT_STATE, "drivetrain_interfaces/msg/FaultState", STATE),
+    Topic(DETECTOR_REPORT, "drivetrain_interfaces/msg/FaultReport", 100),
+    Topic(CLOCK, "rosgraph_msgs/msg/Clock", 100),
+    Topic(DIAGNOSTICS, "diagnostic_msgs/msg/DiagnosticArray", 100),
+)}
+
+
+def absolute(name: str) -> str:
+    """The name a topic has in a bag recorded in the root namespace."""
+    return name if name.startswith("/") else "/" + name
+
+
+def message_class(msgtype: str):
+    """The Python class of a "package/msg/Name" type."""
+    package, _, name = msgtype.split("/")
+    module = __import__(f"{package}.msg", fromlist=[name])
+    return getattr(module, name)
