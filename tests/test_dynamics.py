@@ -14,13 +14,13 @@ from drivetrain_model.faults import Fault
 from drivetrain_model.gear_dynamics import TH1, TH2
 from drivetrain_model.induction_motor import MotorModel, ShaftMeasurement
 from drivetrain_model.inverter import phase_peak_voltage
-from drivetrain_model.parameters import DrivetrainConfig, InverterParameters, MotorParameters
+from drivetrain_model.parameters import DrivetrainConfig, InverterParameters, MotorParameters, SensorParameters
 from fault_detector_node.spectrum import amplitude_spectrum
 
 CONFIG = DrivetrainConfig()
 RATED_MOTOR_TORQUE = CONFIG.motor.rated_torque
 SINE = dataclasses.replace(CONFIG, inverter=InverterParameters(pwm=False))
-OUTPUT_RATE = 20e3
+OUTPUT_RATE = SensorParameters().output_rate
 Z1, Z2 = CONFIG.pair.pinion.teeth, CONFIG.pair.gear.teeth
 
 

@@ -1,4 +1,4 @@
-"""Issue 5: the launch file and its parameter YAML fit the nodes (launch itself is not installable here)."""
+"""The launch file and its parameter YAML fit the nodes (launch itself is not installable here)."""
 import ast
 import os
 

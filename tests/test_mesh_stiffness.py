@@ -1,4 +1,4 @@
-"""Issue 3: potential-energy mesh stiffness, healthy and every fault stage, against the paper's words."""
+"""Potential-energy mesh stiffness, healthy and every fault stage, against the paper's words."""
 import dataclasses
 import math
 
