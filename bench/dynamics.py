@@ -10,7 +10,8 @@ The scipy reference runs the kernels' own derivative functions as plain Python (
 integrate exactly the same equations; the inverter voltage is the same per-step average in both. RK45 at
 rtol 1e-8 is the more accurate of the two: the relative RMS difference of the pinion's y acceleration over the
 20 ms is the fixed 10 us RK4 step's own error, mostly the phase of the mesh resonances rung by the stiffness
-steps. Measured: 1.4-2.2 % at 100 kHz (depending on the 20 ms taken), 0.20 % at 200 kHz, 0.09 % at 400 kHz (spectral line levels move by under
+steps. Measured: 1.4-2.2 % at 100 kHz (depending on the 20 ms taken), 0.20 % at 200 kHz, 0.09 % at 400 kHz
+(spectral line levels move by under
 1 % between 100 and 200 kHz, see tests/test_dynamics.py). The check below fails above 5 %.
 """
 import os

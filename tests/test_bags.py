@@ -28,7 +28,8 @@ def test_the_committed_bags_are_the_issue_s_set_and_small():
         assert sum(f.stat().st_size for f in bag.iterdir()) < 5 * 2**20, bag
 
 
-COMPLETE_FRACTURES = (FaultLabel("root_fracture", 4), FaultLabel("flank_fracture", 4), FaultLabel("interior_fatigue", 2))
+COMPLETE_FRACTURES = (FaultLabel("root_fracture", 4), FaultLabel("flank_fracture", 4),
+                      FaultLabel("interior_fatigue", 2))
 
 
 @pytest.mark.parametrize("bag", BAGS, ids=[b.name for b in BAGS])

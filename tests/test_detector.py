@@ -9,7 +9,7 @@ from diagnostic_msgs.msg import DiagnosticStatus
 
 from drivetrain_interfaces.msg import WaveformBlock
 from drivetrain_lab.graph import Collector, fresh_domain, set_parameters, start_node, stop
-from drivetrain_lab.signatures import OUTPUT_RATE, OperatingPoint, featurize, label, record
+from drivetrain_lab.signatures import OUTPUT_RATE, OperatingPoint, featurize, record
 from drivetrain_model.faults import Fault
 from drivetrain_ros import topics
 from drivetrain_ros.waveform import Waveform, to_msg

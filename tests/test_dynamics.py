@@ -124,7 +124,8 @@ def test_startup_settles_with_force_balance_and_the_tooth_ratio():
     rec = rated_pwm()[0]
     speed = rec.fine.pinion_speed
     assert speed.std() / speed.mean() < 2e-3  # settled: only the mesh ripple is left
-    assert rec.fine.mesh_force.mean() * CONFIG.pair.gear.base_radius == pytest.approx(CONFIG.rated_load_torque, rel=0.01)
+    mesh_torque = rec.fine.mesh_force.mean() * CONFIG.pair.gear.base_radius
+    assert mesh_torque == pytest.approx(CONFIG.rated_load_torque, rel=0.01)
     assert -rec.gear_turn / rec.pinion_turn == pytest.approx(Z1 / Z2, rel=1e-6)
 
 

@@ -1,7 +1,8 @@
 """The finite-element check of the stiffness model (drivetrain_model's "fem" extra: gmsh + scikit-fem).
 
-A reduced version of drivetrain_lab.fem_report (make fem-report): a coarse mesh, a few positions and stages, checked against
-the committed table (docs/stiffness_fem.json), and the mesh-convergence criterion on two refinement levels.
+A reduced version of drivetrain_lab.fem_report (make fem-report): a coarse mesh, a few positions and stages,
+checked against the committed table (docs/stiffness_fem.json), and the mesh-convergence criterion on two
+refinement levels.
 """
 import json
 from dataclasses import replace

@@ -14,7 +14,8 @@ setup(
     zip_safe=True,
     maintainer="drivetrain-twin maintainers",
     maintainer_email="maintainers@drivetrain-twin.dev",
-    description="ROS 2 node of the 6-DOF spur gear pair with time-varying mesh stiffness and tooth faults (TRF, TFF, TIFF), published as accelerometer streams.",
+    description="ROS 2 node of the 6-DOF spur gear pair with time-varying mesh stiffness and tooth faults, "
+                "published as accelerometer streams.",
     license="Apache-2.0",
     entry_points={"console_scripts": ["gear_sim_node = gear_sim_node.node:main"]},
 )

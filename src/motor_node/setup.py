@@ -14,7 +14,8 @@ setup(
     zip_safe=True,
     maintainer="drivetrain-twin maintainers",
     maintainer_email="maintainers@drivetrain-twin.dev",
-    description="ROS 2 node of the SPWM V/f inverter and dq induction motor model, published as torque and speed streams.",
+    description="ROS 2 node of the SPWM V/f inverter and dq induction motor, published as torque and speed "
+                "streams.",
     license="Apache-2.0",
     entry_points={"console_scripts": ["motor_node = motor_node.node:main"]},
 )

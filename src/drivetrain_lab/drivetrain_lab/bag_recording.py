@@ -8,7 +8,6 @@ Usage: make bags, or python -m drivetrain_lab.bag_recording [--out bags] [name .
 """
 import argparse
 import shutil
-import sys
 import time
 from pathlib import Path
 
@@ -51,7 +50,8 @@ def record(name: str, out: Path) -> None:
         if change is not None:
             at, (new_type, new_stage) = change
             collector.wait_for(lambda c: c.accel_seconds() >= at, 120)
-            print(f"[bags] {name}: {set_parameters('/gear_sim_node', domain, fault_type=new_type, fault_stage=new_stage)}")
+            result = set_parameters("/gear_sim_node", domain, fault_type=new_type, fault_stage=new_stage)
+            print(f"[bags] {name}: {result}")
         recorder.wait(timeout=300)
         print(f"[bags] {name}: {recorder.communicate()[0].strip().splitlines()[-1]}")
     finally:

@@ -23,7 +23,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from drivetrain_model.faults import ALL_FAULTS, STAGES, Fault, FaultType  # noqa: E402
+from drivetrain_model.faults import ALL_FAULTS, Fault, FaultType  # noqa: E402
 from drivetrain_model.geometry import GearPairParameters, MeshGeometry  # noqa: E402
 from drivetrain_model.mesh_stiffness import PairStiffnessModel, ToothModel, iso6336_single_stiffness  # noqa: E402
 from drivetrain_model.tooth_fem import (FemSettings, ToothFEM, compare_with_pem, path_positions,  # noqa: E402
@@ -233,7 +233,8 @@ def markdown(pair, data: dict) -> str:
     for fault in ALL_FAULTS:
         entry = data["faults"][fault.abbreviation]
         fem, pem = np.array(entry["fem"])[TABLE_INDEX], np.array(entry["pem"])[TABLE_INDEX]
-        lines.append(f"| {fault.abbreviation} | " + " | ".join(f"{f_:.2f} / {p_:.2f}" for f_, p_ in zip(fem, pem)) + " |")
+        cells = " | ".join(f"{f_:.2f} / {p_:.2f}" for f_, p_ in zip(fem, pem))
+        lines.append(f"| {fault.abbreviation} | {cells} |")
     lines += ["", "![both curves per stage](stiffness_fem.png)", ""]
     d = data["diagnostics"]
     lines += ["## Where the healthy difference comes from", "",
@@ -339,7 +340,8 @@ def findings(data: dict) -> list[str]:
                f"{100 * strain.min():+.1f} to {100 * strain.max():+.1f} %, a 0.38 m root fillet "
                f"{100 * fillet.min():+.1f} to {100 * fillet.max():+.1f} %.")
     local = np.array(d["local_over_hertz"])
-    out.append(f"- The local contact deformation the FEM excludes (surface to centre line, {data['settings']['load_patch'] * 1e3:.1f} "
+    patch_mm = data['settings']['load_patch'] * 1e3
+    out.append(f"- The local contact deformation the FEM excludes (surface to centre line, {patch_mm:.1f} "
                f"mm patch) is {local.min():.2f} to {local.max():.2f} times the PEM's Hertz compliance of the whole "
                "pair: the constant Hertz term of eq. (2) under-counts the contact part of a tooth pair; it depends "
                "on the load spread and the reference depth, which the 2D Hertz law leaves undefined.")

@@ -56,7 +56,8 @@ def motor_derivatives(mp, psi_ds, psi_qs, psi_dr, psi_qr, u_ds, u_qs, omega_mech
 
 @kernel
 def motor_torque(mp, state):
-    return motor_derivatives(mp, state[0], state[1], state[2], state[3], 0.0, 0.0, 0.0)[4]
+    return motor_derivatives(mp, state[S_PSI_DS], state[S_PSI_QS], state[S_PSI_DR], state[S_PSI_QR], 0.0, 0.0,
+                             0.0)[4]
 
 
 @kernel
@@ -78,7 +79,7 @@ def motor_block(mp, ip, state, first_step, n, dt, speed, load, inertia, friction
     for k in range(n):
         t = (first_step + k) * dt
         u_ds, u_qs = step_voltage(ip, t, dt, state[S_THETA], state[S_FREQ])
-        a, b, c, d = state[0], state[1], state[2], state[3]
+        a, b, c, d = state[S_PSI_DS], state[S_PSI_QS], state[S_PSI_DR], state[S_PSI_QR]
         k1 = motor_derivatives(mp, a, b, c, d, u_ds, u_qs, w)
         w1 = rate * (k1[4] - load - friction * w) + drift
         w2_ = w + 0.5 * dt * w1
@@ -93,7 +94,7 @@ def motor_block(mp, ip, state, first_step, n, dt, speed, load, inertia, friction
         k4 = motor_derivatives(mp, a + dt * k3[0], b + dt * k3[1], c + dt * k3[2], d + dt * k3[3],
                                u_ds, u_qs, w4_)
         w4 = rate * (k4[4] - load - friction * w4_) + drift
-        for i in range(4):
+        for i in range(4):  # the four fluxes lead the state
             state[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
         w += dt / 6.0 * (w1 + 2.0 * w2 + 2.0 * w3 + w4)
         state[S_THETA], state[S_FREQ] = advance_supply(ip, dt, state[S_THETA], state[S_FREQ], state[S_TARGET])

@@ -59,8 +59,8 @@ class Verdict:
 
 class FaultClassifier:
     def __init__(self, model: dict):
-        if list(model.get("feature_names", ())) != list(FEATURE_NAMES):
-            raise ModelError(f"the model was fitted on the features {model.get('feature_names')}, this detector "
+        if list(model["feature_names"]) != list(FEATURE_NAMES):
+            raise ModelError(f"the model was fitted on the features {model['feature_names']}, this detector "
                              f"computes {list(FEATURE_NAMES)}: calibrate it again")
         self.model = model
         self.classes = [FaultLabel.parse(name) for name in model["classes"]]
