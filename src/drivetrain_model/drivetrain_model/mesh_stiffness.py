@@ -99,10 +99,7 @@ class ToothModel:
             for rule in case.rules:
                 inside = (xm >= rule.x_lo) & (xm < rule.x_hi)
                 t = np.where(inside, rule.thickness(xm, hm), t)
-            t = np.maximum(t, MIN_SECTION_THICKNESS)
-            w3 = dx / t ** 3
-            self._cumulative.append(np.vstack([_cumsum0(w3), _cumsum0(w3 * xm), _cumsum0(w3 * xm ** 2),
-                                               _cumsum0(dx / t)]))
+            self._cumulative.append(section_integrals(edges, t))
         self._axial = _cumsum0(dx / (2.0 * hm))  # the paper keeps axial compression unchanged by cracks
         self._body = body_coefficients(gear, profile.alpha3)
 
@@ -127,12 +124,7 @@ class ToothModel:
             if cum is None:
                 carries[sel] = False
                 continue
-            di = d[sel]
-            c0, c1, c2, s0 = (np.interp(di, self.edges, row) for row in cum)
-            ci, si, hi = c[sel], s[sel], h[sel]
-            bending[sel] = 12.0 / E * (ci ** 2 * (di ** 2 * c0 - 2.0 * di * c1 + c2)
-                                       - 2.0 * ci * si * hi * (di * c0 - c1) + si ** 2 * hi ** 2 * c0)
-            shear[sel] = 1.2 * ci ** 2 / G * s0
+            bending[sel], shear[sel] = beam_compliances(d[sel], alpha1[sel], h[sel], self.edges, cum, E, G)
         axial = s ** 2 / E * np.interp(d, self.edges, self._axial)
         gear = self.profile.gear
         u_f = d + self.profile.root_chord_height - h * np.tan(alpha1) - gear.root_radius
@@ -144,6 +136,30 @@ class ToothModel:
 
 def _cumsum0(values: np.ndarray) -> np.ndarray:
     return np.concatenate([[0.0], np.cumsum(values)])
+
+
+def section_integrals(edges: np.ndarray, thickness: np.ndarray) -> np.ndarray:
+    """C0, C1, C2 (int x^n / t^3 dx, n = 0, 1, 2) and S0 (int dx / t) from x = 0 to each cell edge.
+
+    ``thickness`` is the full section thickness t of each cell between consecutive ``edges`` (midpoint rule).
+    """
+    xm, dx = 0.5 * (edges[1:] + edges[:-1]), np.diff(edges)
+    t = np.maximum(thickness, MIN_SECTION_THICKNESS)
+    w3 = dx / t ** 3
+    return np.vstack([_cumsum0(w3), _cumsum0(w3 * xm), _cumsum0(w3 * xm ** 2), _cumsum0(dx / t)])
+
+
+def beam_compliances(d, alpha1, h, edges, integrals, E: float, G: float):
+    """Bending and shear compliance per unit face width of eqs. (3)-(4) for contacts at height d.
+
+    With I_x = t^3 / 12 and A_x = t per unit width, eq. (3) expands to
+    12 / E [cos^2 (d^2 C0 - 2 d C1 + C2) - 2 cos sin h (d C0 - C1) + sin^2 h^2 C0], eq. (4) to 1.2 cos^2 S0 / G.
+    """
+    c0, c1, c2, s0 = (np.interp(d, edges, row) for row in integrals)
+    c, s = np.cos(alpha1), np.sin(alpha1)
+    bending = 12.0 / E * (c ** 2 * (d ** 2 * c0 - 2.0 * d * c1 + c2) - 2.0 * c * s * h * (d * c0 - c1)
+                          + s ** 2 * h ** 2 * c0)
+    return bending, 1.2 * c ** 2 / G * s0
 
 
 class PairStiffnessModel:
