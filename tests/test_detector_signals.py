@@ -105,3 +105,306 @@ def test_the_shaft_frequency_is_estimated_from_the_mesh_harmonics():
     signal = tone(FM, 5.0) + tone(2 * FM, 3.0) + tone(3 * FM, 1.0)
     spectrum = amplitude_spectrum(signal, RATE, "hann")
     assert estimate_shaft_frequency(spectrum, AnalysisSettings()) == pytest.approx(FR, rel=1e-3)
+
+
+def test_a_line_is_read_in_bins_of_any_resolution():
+    half = slice(0, int(RATE) // 2)  # a 0.5 s window: 2 Hz bins
+    spectrum = amplitude_spectrum(tone(617.0, 3.0)[half], RATE)
+    assert spectrum.resolution == pytest.approx(2.0)
+    assert spectrum.line(617.0) == pytest.approx(3.0, rel=2e-3)
+    assert spectrum.peak_frequency(611.0, search_bins=3) == pytest.approx(616.0, abs=2.0)
+
+
+def test_a_line_is_the_largest_amplitude_within_its_search_bins_and_no_further():
+    """Hann: a bin-centred tone leaks into its neighbours only (half height), nothing two bins away."""
+    signal = tone(617.0, 1.0) + tone(620.0, 10.0)
+    spectrum = amplitude_spectrum(signal, RATE, "hann")
+    assert spectrum.line(617.0, search_bins=1) == pytest.approx(1.0, rel=1e-6)  # 619 Hz (5.0) is out
+    assert spectrum.line(617.0, search_bins=2) == pytest.approx(5.0, rel=1e-6)  # 619 Hz is in
+    assert spectrum.peak_frequency(615.0, search_bins=2) == 617.0  # searches 613-617 Hz
+    assert spectrum.peak_frequency(616.0, search_bins=2) == 617.0  # 614-618 Hz: 620's lobe reaches 619 only
+    assert spectrum.peak_frequency(616.0, search_bins=3) == 619.0  # 613-619 Hz
+
+
+def test_the_floor_is_the_median_amplitude_between_the_exclusion_and_the_half_width():
+    from fault_detector_node.spectrum import AmplitudeSpectrum
+
+    frequencies = np.arange(101.0)
+    amplitudes = np.ones(101)
+    amplitudes[[48, 49, 51, 52]] = [10.0, 1.0, 2.0, 20.0]
+    spectrum = AmplitudeSpectrum(frequencies, amplitudes)
+    assert spectrum.floor(50.0, half_width=2.0, exclude=0.5) == pytest.approx(6.0)  # median of 1, 2, 10, 20
+    assert spectrum.floor(50.0, half_width=2.0, exclude=1.0) == pytest.approx(15.0)  # 48 and 52 Hz only
+    assert spectrum.floor(50.0, half_width=3.0, exclude=1.0) == pytest.approx(5.5)  # 1, 10, 20, 1 (47-53 Hz)
+
+
+def test_a_constant_offset_does_not_show_in_the_spectrum():
+    spectrum = amplitude_spectrum(5.0 + tone(617.0, 1.0), RATE)
+    assert spectrum.amplitudes[:3].max() < 1e-3
+    assert spectrum.line(617.0) == pytest.approx(1.0, rel=2e-3)
+
+
+# --- integration, baseline, phase portrait, TSA residuals --------------------------------------------------
+from fault_detector_node.analysis import (Baseline, integrate, learn_baseline, phase_area,  # noqa: E402
+                                          tsa_signals)
+
+
+def test_acceleration_integrates_to_velocity_and_displacement_above_the_highpass():
+    omega = 2 * np.pi * 600.0
+    velocity, displacement = integrate(tone(600.0, 3.0), RATE, 100.0)
+    np.testing.assert_allclose(velocity, -3.0 / omega * np.cos(omega * T), atol=1e-9)
+    np.testing.assert_allclose(displacement, -3.0 / omega ** 2 * np.sin(omega * T), atol=1e-12)
+    slow_v, slow_d = integrate(tone(50.0, 3.0), RATE, 100.0)  # below the highpass: nothing
+    assert np.abs(slow_v).max() < 1e-12 and np.abs(slow_d).max() < 1e-12
+    kept, _ = integrate(tone(150.0, 3.0), RATE, 100.0)
+    assert np.abs(kept).max() == pytest.approx(3.0 / (2 * np.pi * 150.0), rel=1e-6)
+
+
+def test_the_phase_area_counts_the_grid_cells_the_trajectory_passes_through():
+    line = np.linspace(-1.0, 1.0, 2001)  # displacement from -1 to +1 std, velocity 0
+    assert phase_area(line, np.zeros_like(line), 1.0, 1.0, 0.25) == pytest.approx(9 * 0.0625)
+    assert phase_area(2 * line, np.zeros_like(line), 2.0, 1.0, 0.25) == pytest.approx(9 * 0.0625)  # in std units
+    assert phase_area(line, line, 1.0, 1.0, 0.5) == pytest.approx(5 * 0.25)  # the diagonal: 5 cells of 0.5 x 0.5
+    far = np.array([1000.0, -1000.0])  # beyond the grid: the border cells
+    assert phase_area(far, far, 1.0, 1.0, 0.25) == pytest.approx(2 * 0.0625)
+    assert phase_area(np.zeros(5), np.zeros(5), 1.0, 1.0, 0.25) == pytest.approx(0.0625)
+
+
+def test_the_baseline_of_a_sinusoid_has_its_integrated_spreads_and_residual():
+    order5 = 0.4  # [m/s^2] at 5 f_r: not a mesh or shaft order 1-2, so it stays in the residual
+    window = tone(FM, 3.0) + tone(5 * FR, order5)
+    baseline = learn_baseline([window, window], RATE, [FR, FR])
+    mesh, shaft = 2 * np.pi * FM, 2 * np.pi * 5 * FR  # both above the 100 Hz highpass
+    assert baseline.windows == 2
+    assert baseline.velocity_std == pytest.approx(math.hypot(3.0 / mesh, order5 / shaft) / math.sqrt(2), rel=0.01)
+    assert baseline.displacement_std == pytest.approx(
+        math.hypot(3.0 / mesh ** 2, order5 / shaft ** 2) / math.sqrt(2), rel=0.01)
+    assert baseline.residual_variance == pytest.approx(order5 ** 2 / 2, rel=0.02)
+    assert baseline.phase_area > 0
+    with pytest.raises(ValueError, match="at least one healthy window"):
+        learn_baseline([], RATE, [])
+
+
+def test_a_baseline_reads_back_from_its_fields_and_names_what_is_missing():
+    fields = {"displacement_std": 1e-6, "velocity_std": 2e-3, "phase_area": 3.5, "residual_variance": 0.25,
+              "windows": 3}
+    baseline = Baseline.from_dict(fields)
+    assert baseline == Baseline(1e-6, 2e-3, 3.5, 0.25, 3) and type(baseline.windows) is int
+    assert Baseline.from_dict({**fields, "windows": "4"}).windows == 4
+    with pytest.raises(ValueError, match="missing phase_area, windows$"):
+        Baseline.from_dict({k: v for k, v in fields.items() if k not in ("phase_area", "windows")})
+    with pytest.raises(ValueError, match="missing displacement_std"):
+        Baseline.from_dict([])
+
+
+def test_the_tsa_residual_and_difference_signals_remove_the_regular_meshing_orders():
+    points = 1008
+    angle = np.arange(points) / points * 2 * np.pi
+    orders = {1: 1.0, 2: 0.5, 21: 3.0, 42: 1.5, 20: 0.7, 22: 0.6, 41: 0.3, 43: 0.2, 7: 0.25}
+    tsa = 4.0 + sum(a * np.sin(k * angle + 0.1 * k) for k, a in orders.items())
+    difference, residual = tsa_signals(tsa, Z)
+    only = lambda kept: sum(orders[k] * np.sin(k * angle + 0.1 * k) for k in kept)  # noqa: E731
+    np.testing.assert_allclose(difference, only([7]), atol=1e-9)
+    np.testing.assert_allclose(residual, only([7, 20, 22, 41, 43]), atol=1e-9)
+
+
+# --- analyse_window: its inputs, the shaft frequency it uses, baseline-relative features --------------------
+def test_a_window_that_is_not_a_1_d_finite_array_of_16_samples_is_refused():
+    with pytest.raises(ValueError, match="1-D array of at least 16 samples"):
+        analyse_window(np.zeros((100, 2)), RATE, FR)
+    with pytest.raises(ValueError, match="1-D array of at least 16 samples"):
+        analyse_window(np.zeros(15), RATE, FR)
+    bad = gearbox_like()
+    bad[10] = np.inf
+    with pytest.raises(ValueError, match="non-finite"):
+        analyse_window(bad, RATE, FR)
+
+
+def test_without_a_usable_speed_the_shaft_frequency_comes_from_the_signal():
+    signal = gearbox_like()
+    for given in (None, float("nan"), 0.0, -5.0):
+        features, _ = analyse_window(signal, RATE, given)
+        assert features.shaft_frequency_source == "signal"
+        assert features.shaft_frequency == pytest.approx(FR, rel=2e-3)
+    given, _ = analyse_window(signal, RATE, 30.0)
+    assert given.shaft_frequency_source == "speed" and given.shaft_frequency == 30.0
+
+
+def test_sidebands_above_the_mesh_line_are_noticed():
+    strong = gearbox_like() + tone(FM + 2 * FR, 15.0, 0.4)
+    features, _ = analyse_window(strong, RATE, FR)
+    assert features.sidebands_exceed_mesh and features.max_sideband_db > 0
+
+
+def test_a_low_sample_rate_has_no_second_mesh_line_and_no_inverter_lines():
+    rate = 2000.0  # Nyquist 1000 Hz: 2 f_m = 1234 Hz and the inverter lines lie above it
+    t = np.arange(int(rate)) / rate
+    signal = np.sin(2 * np.pi * FM * t) + 0.1 * np.sin(2 * np.pi * (FM + FR) * t)
+    features, _ = analyse_window(signal, rate, FR)
+    assert math.isnan(features.second_mesh_level)
+    assert features.second_sideband_levels_db == {} and features.inverter_lines == ()
+    assert features.mesh_level == pytest.approx(1.0, rel=2e-3)
+
+
+def test_fm4_and_na4_read_the_difference_and_residual_signals():
+    window = tone(FM, 10.0) + tone(FM + FR, 1.0) + tone(7 * FR, 0.5)
+    features, signals = analyse_window(window, RATE, FR)
+    assert features.fm4 == pytest.approx(1.5, rel=0.02)  # the difference signal is the order-7 sine
+    assert features.na4 > 1.0  # the residual keeps the sideband too
+    baseline = Baseline(1e-6, 1e-3, 1.0, residual_variance=0.5, windows=1)
+    relative, _ = analyse_window(window, RATE, FR, baseline=baseline)
+    _, residual = tsa_signals(signals["tsa"], Z)
+    centred = residual - residual.mean()
+    assert relative.na4 == pytest.approx(np.mean(centred ** 4) / 0.5 ** 2, rel=1e-9)
+    assert math.isnan(features.phase_area_ratio)
+
+
+def test_the_phase_area_ratio_is_one_against_its_own_baseline_and_grows_with_the_amplitude():
+    window = gearbox_like()
+    baseline = learn_baseline([window], RATE, [FR])
+    same, _ = analyse_window(window, RATE, FR, baseline=baseline)
+    assert same.phase_area_ratio == pytest.approx(1.0, rel=1e-9)
+    double, _ = analyse_window(2 * window, RATE, FR, baseline=baseline)
+    assert double.phase_area_ratio > 2.0
+
+
+def test_the_mesh_line_stands_above_the_floor_between_the_sidebands_by_its_level_ratio():
+    noise = np.random.default_rng(8).normal(0.0, 0.1, T.shape)  # white: a floor proportional to its level
+    quiet, _ = analyse_window(tone(FM, 10.0) + noise, RATE, FR)
+    loud, _ = analyse_window(tone(FM, 10.0) + 10 * noise, RATE, FR)
+    assert quiet.mesh_above_floor_db - loud.mesh_above_floor_db == pytest.approx(20.0, abs=0.5)
+    assert 50.0 < quiet.mesh_above_floor_db < 90.0
+
+
+def test_the_shaft_frequency_estimate_takes_the_strongest_mesh_harmonic_and_stays_in_range():
+    second = tone(FM, 1.0) + tone(2 * FM, 5.0) + tone(3 * FM, 0.5)
+    spectrum = amplitude_spectrum(second, RATE, "hann")
+    assert estimate_shaft_frequency(spectrum, AnalysisSettings()) == pytest.approx(FR, rel=1e-3)
+    slow = 12.3
+    low = sum(tone(h * Z * slow, 1.0) for h in (1, 2, 3))
+    assert estimate_shaft_frequency(amplitude_spectrum(low, RATE, "hann"), AnalysisSettings()) == \
+        pytest.approx(slow, rel=1e-3)
+
+
+def test_tsa_points_must_be_a_multiple_of_the_tooth_count():
+    with pytest.raises(ValueError, match=r"tsa_points \(1000\) must be a multiple of pinion_teeth \(21\)"):
+        AnalysisSettings(tsa_points=1000)
+    AnalysisSettings(tsa_points=1050)
+
+
+def test_integration_keeps_a_line_at_the_highpass_and_works_for_odd_lengths():
+    at_edge, _ = integrate(tone(100.0, 1.0), RATE, 100.0)  # bin 100 exactly: kept
+    assert np.abs(at_edge).max() == pytest.approx(1.0 / (2 * np.pi * 100.0), rel=1e-6)
+    odd = tone(600.0, 1.0)[:-1]
+    velocity, displacement = integrate(odd, RATE, 100.0)
+    assert velocity.shape == displacement.shape == odd.shape
+
+
+def test_the_tsa_needs_two_revolutions_and_no_more():
+    two = int(np.ceil(2 * RATE / FR))  # just over two revolutions
+    assert time_synchronous_average(tone(FM, 1.0)[:two], RATE, FR, 1008).shape == (1008,)
+    with pytest.raises(ValueError, match="^the window holds fewer than two shaft revolutions: make it longer$"):
+        time_synchronous_average(tone(FM, 1.0)[:two - 700], RATE, FR, 1008)
+
+
+def test_mesh_harmonics_up_to_half_the_tsa_length_are_removed():
+    points = 1008
+    angle = np.arange(points) / points * 2 * np.pi
+    tsa = np.sin(420 * angle) + np.sin(421 * angle) + 0.5 * np.sin(7 * angle)  # 420 = 20 x 21, 421 its sideband
+    difference, residual = tsa_signals(tsa, Z)
+    np.testing.assert_allclose(difference, 0.5 * np.sin(7 * angle), atol=1e-9)
+    np.testing.assert_allclose(residual, np.sin(421 * angle) + 0.5 * np.sin(7 * angle), atol=1e-9)
+
+
+def test_the_shaft_frequency_estimate_follows_the_strongest_of_the_three_harmonics():
+    third = tone(FM, 0.5) + tone(2 * FM, 0.7) + tone(3 * FM, 4.0)
+    estimate = estimate_shaft_frequency(amplitude_spectrum(third, RATE, "hann"), AnalysisSettings())
+    assert estimate == pytest.approx(FR, rel=5e-4)
+
+
+def test_a_baseline_names_its_fields_when_one_is_missing():
+    with pytest.raises(ValueError, match="^a baseline needs displacement_std, velocity_std, phase_area, "
+                                         "residual_variance, windows; missing windows$"):
+        Baseline.from_dict({"displacement_std": 1.0, "velocity_std": 1.0, "phase_area": 1.0,
+                            "residual_variance": 1.0})
+
+
+def test_window_refusals_are_one_line_each():
+    with pytest.raises(ValueError, match="^a window is a 1-D array of at least 16 samples$"):
+        analyse_window(np.zeros(15), RATE, FR)
+    bad = gearbox_like()
+    bad[3] = np.nan
+    with pytest.raises(ValueError, match="^the window holds non-finite samples$"):
+        analyse_window(bad, RATE, FR)
+
+
+def test_the_second_mesh_sidebands_are_read_around_2_fm():
+    levels = {k: -(10.0 + 2 * abs(k) + (1.0 if k < 0 else 0.0)) for k in range(-6, 7) if k}
+    signal = gearbox_like() + sum(tone(2 * FM + k * FR, 4.0 * 10 ** (db / 20), 0.2 * k) for k, db in levels.items())
+    features, _ = analyse_window(signal, RATE, FR)
+    assert set(features.second_sideband_levels_db) == set(levels)
+    for k, db in levels.items():
+        assert features.second_sideband_levels_db[k] == pytest.approx(db, abs=0.05), k
+
+
+def test_second_mesh_sidebands_are_read_only_when_all_of_them_lie_below_nyquist():
+    inside = 2 * (2 * FM + 6 * FR) + 20.0  # a sample rate whose Nyquist clears f = 2 f_m + 6 f_r by 10 Hz
+    outside = 2 * (2 * FM + 6 * FR) - 20.0
+    for rate, expected in ((inside, 12), (outside, 0)):
+        t = np.arange(int(rate)) / rate
+        signal = np.sin(2 * np.pi * FM * t) + 0.5 * np.sin(2 * np.pi * 2 * FM * t)
+        features, _ = analyse_window(signal, rate, FR)
+        assert len(features.second_sideband_levels_db) == expected, rate
+
+
+def sidebands(orders, level=3.0, sides=(-1, 1)):
+    return sum(tone(FM + s * k * FR, level, 0.3 * k + s) for k in orders for s in sides)
+
+
+def test_the_extent_needs_both_sides_and_every_order_from_1():
+    """Over ten noise draws (a floor above the mesh line's own window leakage at f_m +- f_r). Noise alone can
+    stand 6 dB over the floor's median at a line position (at f_m - f_r in 4 of these 10 draws, at f_m - 2 f_r
+    too in some), which the assertions allow for."""
+    def extents(lines):
+        return [analyse_window(tone(FM, 10.0) + np.random.default_rng(seed).normal(0.0, 0.3, T.shape) + lines,
+                               RATE, FR)[0].sideband_extent for seed in range(10)]
+
+    assert extents(sidebands(range(1, 7))).count(6) >= 9
+    assert extents(sidebands(range(1, 8))).count(6) >= 9  # counts to 6 at most
+    upper_only = extents(sidebands(range(1, 5), sides=(1,)))
+    assert max(upper_only) < 4 and 0 in upper_only  # never the 4 upper orders; 0 where no noise bin stands out
+    assert 0 in extents(sidebands(range(2, 7)))  # orders 2-6 do not count without order 1
+    assert 3 in extents(sidebands(range(1, 4)))
+
+
+def test_a_sideband_counts_from_6_db_over_the_local_floor():
+    from fault_detector_node.analysis import _local_floor
+
+    noise = np.random.default_rng(21).normal(0.0, 0.05, T.shape)
+    base = tone(FM, 10.0) + noise
+    floor = _local_floor(amplitude_spectrum(base, RATE), FM, FR, 6)
+    # orders 1-2 clearly above, order 3 8 dB above the floor: counted with the 6 dB margin, not with 9.5 dB
+    signal = base + sidebands((1, 2), floor * 10) + sidebands((3,), floor * 10 ** (8 / 20))
+    assert analyse_window(signal, RATE, FR)[0].sideband_extent == 3
+    weak = base + sidebands((1, 2), floor * 10) + sidebands((3,), floor * 10 ** (-3 / 20))
+    assert analyse_window(weak, RATE, FR)[0].sideband_extent == 2
+
+
+def test_inverter_lines_are_searched_8_bins_around_the_nominal_frequency():
+    settings = AnalysisSettings()
+    f1 = settings.pole_pairs * FR
+    nominal = [settings.carrier_frequency - 3 * f1, settings.carrier_frequency + 3 * f1]
+    signal = tone(FM, 10.0) + tone(nominal[0] + 5.0, 0.8) + tone(nominal[1] - 6.0, 0.5)
+    features, _ = analyse_window(signal, RATE, FR)
+    (f_low, a_low), (f_high, a_high) = features.inverter_lines
+    assert abs(f_low - (nominal[0] + 5.0)) <= 1.0 and a_low == pytest.approx(0.8, rel=2e-3)
+    assert abs(f_high - (nominal[1] - 6.0)) <= 1.0 and a_high == pytest.approx(0.5, rel=2e-3)
+
+
+def test_inverter_lines_are_read_only_when_the_upper_one_lies_below_nyquist():
+    settings = AnalysisSettings()
+    upper = settings.carrier_frequency + 3 * settings.pole_pairs * FR
+    for rate, expected in ((2 * upper + 10.0, 2), (2 * upper - 10.0, 0)):
+        t = np.arange(int(rate)) / rate
+        features, _ = analyse_window(np.sin(2 * np.pi * FM * t), rate, FR)
+        assert len(features.inverter_lines) == expected, rate

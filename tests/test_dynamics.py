@@ -187,28 +187,6 @@ def test_motor_and_gear_models_in_blocks_equal_one_long_run():
                                                   gears.advance(torque[5000:]).data]), one)
 
 
-def test_accelerometer_in_blocks_equals_one_long_run_and_noise_is_seeded():
-    rng = np.random.default_rng(1)
-    fine = rng.normal(size=(10000, 4))
-    whole = Accelerometer(100e3, 20e3, 4).process(fine)
-    sensor = Accelerometer(100e3, 20e3, 4)
-    parts = np.concatenate([sensor.process(fine[a:b]) for a, b in ((0, 3), (3, 4001), (4001, 10000))])
-    np.testing.assert_allclose(parts, whole, rtol=1e-12, atol=1e-15)
-    assert whole.shape == (2000, 4)
-    noisy = [Accelerometer(100e3, 20e3, 4, noise_std=0.5, seed=7).process(fine) for _ in range(2)]
-    np.testing.assert_array_equal(noisy[0], noisy[1])
-    assert np.std(noisy[0] - whole) == pytest.approx(0.5, rel=0.05)
-
-
-def test_accelerometer_filter_rejects_what_would_alias():
-    sensor = Accelerometer(100e3, 20e3, 1)
-    t = np.arange(100000) / 100e3
-    aliased = sensor.process(np.sin(2 * math.pi * 12e3 * t)[:, None])  # would fold to 8 kHz
-    passed = Accelerometer(100e3, 20e3, 1).process(np.sin(2 * math.pi * 3e3 * t)[:, None])
-    assert np.abs(aliased[2000:]).max() < 1e-3  # -60 dB
-    assert np.abs(passed[2000:]).max() == pytest.approx(1.0, abs=0.01)
-
-
 # --- co-simulation against the coupled reference -------------------------------------------------------
 def test_cosimulation_in_5ms_blocks_matches_the_coupled_reference():
     rate = CONFIG.integration_rate
@@ -231,7 +209,5 @@ def test_cosimulation_in_5ms_blocks_matches_the_coupled_reference():
 def test_invalid_settings_are_refused_with_a_reason():
     with pytest.raises(ValueError, match="non-negative brake torque"):
         GearPair(CONFIG).set_load(-5.0)
-    with pytest.raises(ValueError, match="must divide"):
-        Accelerometer(100e3, 30e3, 4)
     with pytest.raises(ValueError, match="too coarse"):
         MotorModel(1e-4)

@@ -163,3 +163,117 @@ def test_the_cosimulation_is_the_two_exchange_objects_block_by_block():
         block = motor.on_answer(step.answer)
     np.testing.assert_array_equal(out.samples, np.concatenate(samples))
     assert out.first_sample == 0 and out.fine.data.shape[0] == 8 * B
+
+
+def test_indices_and_block_numbers_are_integers_as_the_messages_need():
+    motor = motor_exchange()
+    first, _ = motor.start().speed_samples(100)
+    assert type(first) is int
+    gear = GearExchange(CONFIG)
+    step = gear.on_torque(0, torque_blocks(1)[0])
+    assert type(step.answer.block) is int and type(step.answer.end_step) is int
+    assert type(gear.next_sample) is int and type(step.first_sample) is int
+    joined = GearExchange(CONFIG).on_torque(7 * B, torque_blocks(1)[0])
+    assert type(joined.first_sample) is int and joined.first_sample == 700
+
+
+def test_speed_samples_follow_the_global_step_index_whatever_the_block_start():
+    speed = np.arange(250.0)
+    from drivetrain_model.exchange import TorqueBlock
+
+    block = TorqueBlock(first_step=130, torque=np.zeros(250), speed=speed)
+    first, samples = block.speed_samples(100)
+    # steps 130 ... 379: those with (index + 1) a multiple of 100 are 199 and 299 (the 2nd and 3rd decimated)
+    assert first == 2
+    np.testing.assert_array_equal(samples, [69.0, 169.0])
+    assert block.index == 0 and TorqueBlock(750, np.zeros(250), speed).index == 3
+
+
+def test_a_fresh_gear_side_takes_block_0_without_a_notice():
+    gear = GearExchange(CONFIG)
+    assert gear.next_step == 0 and gear.next_sample == 0
+    step = gear.on_torque(0, torque_blocks(1)[0])
+    assert step.notice == "" and step.fault_state is None and step.simulated
+    assert step.first_sample == 0 and step.samples.shape == (B // DECIMATION, 4)
+
+
+def test_stale_and_repeated_blocks_give_no_samples_at_the_next_sample_index():
+    gear = GearExchange(CONFIG)
+    blocks = torque_blocks(3)
+    run(gear, blocks)
+    for step in (gear.on_torque(B, blocks[1]), gear.on_torque(2 * B, blocks[2])):
+        assert step.samples.shape == (0, 4) and step.first_sample == 3 * B // DECIMATION and step.notice == ""
+
+
+def test_the_notices_say_what_happened():
+    gear = GearExchange(CONFIG)
+    assert gear.on_torque(11 * B, torque_blocks(1)[0]).notice == (
+        "joining a running motor at step 5500 (expected 0): the gear pair starts from rest there")
+    assert gear.on_torque(0, torque_blocks(1)[0]).notice == (
+        "motor_node restarted its run: restarting the gear pair from rest at t = 0")
+    with pytest.raises(ExchangeError, match="^a torque block holds at least one step$"):
+        gear.on_torque(B, np.zeros(0))
+    with pytest.raises(ExchangeError, match="^the run has started already$"):
+        motor = motor_exchange()
+        motor.start()
+        motor.start()
+
+
+def test_the_load_is_kept_from_construction_through_a_restart_and_changes_from_the_next_block():
+    gear = GearExchange(CONFIG, load_torque=150.0)
+    assert gear.gears.load[1] == 150.0
+    blocks = torque_blocks(3)
+    run(gear, blocks[:2])
+    gear.set_load(80.0)
+    assert gear.gears.load[1] == 80.0
+    gear.on_torque(0, blocks[0])  # restart
+    assert gear.gears.load[1] == 80.0
+    with pytest.raises(ValueError, match="non-negative brake torque"):
+        gear.set_load(-1.0)
+    assert GearExchange(CONFIG).gears.load[1] == pytest.approx(CONFIG.rated_load_torque)
+
+
+def test_sensor_noise_is_seeded_changes_from_the_next_block_and_survives_a_restart():
+    from drivetrain_model.parameters import SensorParameters
+
+    blocks = torque_blocks(2)
+    quiet = run(GearExchange(CONFIG), blocks)
+    noisy = run(GearExchange(CONFIG, sensor=SensorParameters(noise_std=0.5, seed=4)), blocks)
+    again = run(GearExchange(CONFIG, sensor=SensorParameters(noise_std=0.5, seed=4)), blocks)
+    other = run(GearExchange(CONFIG, sensor=SensorParameters(noise_std=0.5, seed=5)), blocks)
+    np.testing.assert_array_equal(noisy[1].samples, again[1].samples)
+    assert not np.array_equal(noisy[1].samples, other[1].samples)
+    assert np.std(noisy[1].samples - quiet[1].samples) == pytest.approx(0.5, rel=0.2)
+    gear = GearExchange(CONFIG)
+    first = gear.on_torque(0, blocks[0])
+    gear.set_noise(0.5)
+    second = gear.on_torque(B, blocks[1])
+    np.testing.assert_array_equal(first.samples, quiet[0].samples)
+    assert np.std(second.samples - quiet[1].samples) == pytest.approx(0.5, rel=0.2)
+    restarted = gear.on_torque(0, blocks[0])
+    assert np.std(restarted.samples - quiet[0].samples) == pytest.approx(0.5, rel=0.2)
+    with pytest.raises(ValueError, match="non-negative"):
+        gear.set_noise(-0.1)
+
+
+def test_the_motor_computes_each_block_from_the_answer_it_gets():
+    at_rest = ShaftMeasurement(0.0, 0.0)
+    turning = ShaftMeasurement(150.0, 60.0)
+    a, b = motor_exchange(), motor_exchange()
+    a.start(), b.start()
+    next_a = a.on_answer(ShaftAnswer(0, B, at_rest))
+    next_b = b.on_answer(ShaftAnswer(0, B, turning))
+    assert not np.array_equal(next_a.torque, next_b.torque)
+    reference = MotorModel(CONFIG.dt, pinion_inertia=CONFIG.dynamics.pinion_inertia)
+    reference.advance(B, None)
+    np.testing.assert_array_equal(next_b.torque, reference.advance(B, turning).torque)
+
+
+def test_before_the_first_block_nothing_is_in_flight():
+    motor = motor_exchange()
+    assert motor.unanswered is None and motor.block == 0
+    assert motor.on_answer(ShaftAnswer(0, B, ShaftMeasurement(0.0, 0.0))) is None
+    one = MotorExchange(MotorModel(CONFIG.dt), 1)
+    assert one.start().torque.shape == (1,)
+    with pytest.raises(ValueError, match="^a block holds at least one step, got 0$"):
+        MotorExchange(MotorModel(CONFIG.dt), 0)

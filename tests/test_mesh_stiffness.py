@@ -203,3 +203,34 @@ def test_table_lookup_is_periodic_in_the_pinion_angle():
     table = mesh_stiffness(PAIR, Fault("root_fracture", 3))
     angles = np.linspace(0, 2 * math.pi, 97)
     np.testing.assert_allclose(table(angles + 4 * math.pi), table(angles), rtol=1e-12)
+
+
+def test_gear_geometry_it_cannot_build_is_refused_with_the_reason():
+    import re
+
+    def refused(message, **kwargs):
+        with pytest.raises(ValueError, match="^" + re.escape(message)):
+            GearParameters(**{"teeth": 21, "module": 8e-3, "bore_radius": 25e-3, **kwargs})
+
+    GearParameters(teeth=8, module=8e-3, bore_radius=5e-3)  # 8 teeth are allowed
+    refused("a spur gear needs at least 8 teeth here, got 7", teeth=7)
+    for kwargs in ({"module": 0.0}, {"module": -8e-3}, {"bore_radius": 0.0}, {"bore_radius": -1e-3}):
+        refused("module and bore radius must be positive lengths in metres", **kwargs)
+    root = GearParameters(teeth=21, module=8e-3, bore_radius=25e-3).root_radius
+    refused(f"bore radius {root} m must be below the root radius {root} m", bore_radius=root)
+    pinion = GearParameters(teeth=21, module=8e-3, bore_radius=25e-3)
+    for gear in (GearParameters(teeth=57, module=6e-3, bore_radius=50e-3),
+                 GearParameters(teeth=57, module=8e-3, bore_radius=50e-3, pressure_angle=math.radians(25.0))):
+        with pytest.raises(ValueError, match="^pinion and gear must share module and pressure angle$"):
+            GearPairParameters(pinion=pinion, gear=gear)
+    with pytest.raises(ValueError, match=r"^face width must be positive, got 0.0 m$"):
+        GearPairParameters(face_width=0.0)
+
+
+def test_tooth_j_is_where_tooth_0_was_j_mesh_periods_earlier():
+    angles = np.linspace(0.0, 2 * math.pi, 97)
+    for tooth in (1, 5, 20):
+        later = MESH.contact_position(angles + tooth * MESH.mesh_angle, tooth)
+        np.testing.assert_allclose(later, MESH.contact_position(angles, 0), equal_nan=True, atol=1e-12)
+    assert MESH.contact_position(0.0, 0) == pytest.approx(MESH.s_start)
+    assert np.isnan(MESH.contact_position(MESH.mesh_angle * 0.5, 1))  # tooth 1 enters half a period later

@@ -44,7 +44,6 @@ class Accelerometer:
         if noise_std < 0:
             raise ValueError(f"sensor noise must be a non-negative standard deviation, got {noise_std}")
         self.decimation = int(round(ratio))
-        self.output_rate = output_rate
         self.noise_std = noise_std
         self._rng = np.random.default_rng(seed)
         if self.decimation > 1:

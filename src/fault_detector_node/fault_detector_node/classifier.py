@@ -62,7 +62,6 @@ class FaultClassifier:
         if list(model["feature_names"]) != list(FEATURE_NAMES):
             raise ModelError(f"the model was fitted on the features {model['feature_names']}, this detector "
                              f"computes {list(FEATURE_NAMES)}: calibrate it again")
-        self.model = model
         self.classes = [FaultLabel.parse(name) for name in model["classes"]]
         self.means = np.array(model["means"])
         self.scale = np.array(model["scale"])

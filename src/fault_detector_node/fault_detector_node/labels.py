@@ -43,13 +43,12 @@ class FaultLabel:
 
     @classmethod
     def parse(cls, text: str) -> "FaultLabel":
-        """The label ``str`` gives back."""
-        if text == FaultState.HEALTHY:
-            return cls()
+        """The label whose ``str`` is ``text``."""
         kind, _, stage = text.rpartition("_")
-        if not kind or not stage.isdigit():
+        label = cls() if text == FaultState.HEALTHY else cls(kind, int(stage)) if kind and stage.isdigit() else None
+        if label is None or str(label) != text:
             raise ValueError(f"a fault label is 'healthy' or '<fault_type>_<stage>', got {text!r}")
-        return cls(kind, int(stage))
+        return label
 
     @classmethod
     def of_fault_state(cls, message) -> "FaultLabel":

@@ -1,0 +1,420 @@
+"""The detector's pure core piece by piece: labels, the classifier on fitted synthetic classes, the window monitor
+on synthetic streams. No simulator, no DDS."""
+import math
+
+import numpy as np
+import pytest
+
+from drivetrain_interfaces.msg import FaultReport, FaultState
+from drivetrain_ros.waveform import Waveform
+from fault_detector_node.analysis import AnalysisSettings, WindowFeatures
+from fault_detector_node.classifier import DETECTION_FEATURES, FEATURE_NAMES, FaultClassifier, feature_vector, fit
+from fault_detector_node.labels import FAULT_TYPES, FaultLabel, VerdictKind
+from fault_detector_node.monitor import STEADY, SpeedHistory, WindowMonitor, report_fields
+
+RATE = 20000.0
+FR = 29.37
+CHANNEL = "pinion_accel_y"
+
+
+# --- labels ----------------------------------------------------------------------------------------------
+def test_labels_read_and_write_one_text_form():
+    assert str(FaultLabel()) == "healthy" and FaultLabel().healthy
+    label = FaultLabel("root_fracture", 4)
+    assert str(label) == "root_fracture_4" and not label.healthy
+    for text in ("healthy", "root_fracture_4", "flank_fracture_2", "interior_fatigue_1"):
+        assert str(FaultLabel.parse(text)) == text
+    assert FaultLabel.parse("flank_fracture_3") == FaultLabel("flank_fracture", 3)
+    assert sorted([FaultLabel("root_fracture", 2), FaultLabel("flank_fracture", 4), FaultLabel()])[0] == \
+        FaultLabel("flank_fracture", 4)
+    assert FAULT_TYPES == ("root_fracture", "flank_fracture", "interior_fatigue")
+
+
+def test_labels_refuse_what_is_not_a_label():
+    for text in ("pitting_1", "root_fracture", "root_fracture_x", "_2", "healthy_0"):
+        with pytest.raises(ValueError):
+            FaultLabel.parse(text)
+    with pytest.raises(ValueError, match="healthy has no stage"):
+        FaultLabel("healthy", 2)
+    with pytest.raises(ValueError, match="unknown fault type 'pitting'"):
+        FaultLabel("pitting", 1)
+
+
+def test_the_label_of_a_ground_truth_message():
+    assert FaultLabel.of_fault_state(FaultState(fault_type="interior_fatigue", stage=2)) == \
+        FaultLabel("interior_fatigue", 2)
+    assert FaultLabel.of_fault_state(FaultState(fault_type="", stage=3)) == FaultLabel()
+    assert FaultLabel.of_fault_state(FaultState(fault_type="healthy", stage=1)) == FaultLabel()
+
+
+# --- classifier ------------------------------------------------------------------------------------------
+def features_of(vector) -> WindowFeatures:
+    """WindowFeatures whose feature_vector is ``vector`` (vector[1], the max sideband, >= vector[0], the mean)."""
+    mean, peak, extent, log_kurtosis, log_crest, log_fm4, mesh_to_second, second, deficit = vector
+    levels = {k: mean for k in (-3, -2, -1, 1, 2, 3)} | {k: peak for k in (-6, -5, -4, 4, 5, 6)}
+    return WindowFeatures(shaft_frequency=FR, shaft_frequency_source="speed", mesh_frequency=21 * FR,
+                          mesh_level=10 ** (mesh_to_second / 20), second_mesh_level=1.0, sideband_levels_db=levels,
+                          second_sideband_levels_db={k: second for k in (-4, -3, -2, -1, 1, 2, 3, 4)},
+                          sideband_extent=extent, kurtosis=10 ** log_kurtosis, crest_factor=10 ** log_crest,
+                          fm4=10 ** log_fm4, entry_transient_deficit=deficit)
+
+
+def test_the_feature_vector_is_read_off_the_window_features_in_feature_name_order():
+    vector = [-30.0, -12.0, 3, 0.5, 0.6, 0.7, 15.0, -25.0, 0.9]
+    np.testing.assert_allclose(feature_vector(features_of(vector)), vector, atol=1e-12)
+    assert len(FEATURE_NAMES) == 9 and DETECTION_FEATURES == 8 and FEATURE_NAMES[-1] == "entry_transient_deficit"
+
+
+CENTRES = {  # class -> mean feature vector; the unit noise of fit_model spreads every feature by 1
+    "healthy": [-30, -25, 0, 0.5, 0.6, 0.5, 20, -30, 0],
+    "root_fracture_2": [-10, -5, 4, 0.5, 0.6, 1.5, 20, -30, 0],
+    "root_fracture_4": [-10, -5, 4, 0.5, 0.6, 1.5, 20, -30, 8],
+    "flank_fracture_2": [-30, -25, 0, 0.5, 0.6, 6.5, 20, -30, 0],
+}
+
+
+def fitted(**kwargs) -> dict:
+    rng = np.random.default_rng(11)
+    vectors, labels = [], []
+    for name, centre in CENTRES.items():
+        vectors.append(np.array(centre, dtype=float) + rng.normal(0.0, 1.0, (300, len(centre))))
+        labels += [FaultLabel.parse(name)] * 300
+    return fit(np.concatenate(vectors), labels, **kwargs)
+
+
+def fit_model(**kwargs) -> FaultClassifier:
+    return FaultClassifier(fitted(**kwargs))
+
+
+def test_fit_stores_its_classes_features_threshold_and_uniform_priors():
+    rng = np.random.default_rng(11)
+    vectors = np.concatenate([np.array(c, dtype=float) + rng.normal(0.0, 1.0, (300, 9)) for c in CENTRES.values()])
+    labels = [FaultLabel.parse(n) for n in CENTRES for _ in range(300)]
+    model = fit(vectors, labels, type_confidence=0.7, stage_confidence=0.6, margin=1.5)
+    assert model["classes"] == ["flank_fracture_2", "root_fracture_2", "root_fracture_4"]
+    assert model["feature_names"] == list(FEATURE_NAMES)
+    assert model["priors"] == pytest.approx([1 / 3] * 3)
+    assert (model["type_confidence"], model["stage_confidence"]) == (0.7, 0.6)
+    np.testing.assert_allclose(model["offset"], vectors.mean(axis=0))
+    np.testing.assert_allclose(model["scale"], vectors.std(axis=0) + 1e-9)
+    healthy = (vectors[:300] - vectors.mean(axis=0)) / (vectors.std(axis=0) + 1e-9)
+    np.testing.assert_allclose(model["healthy_mean"], healthy[:, :DETECTION_FEATURES].mean(axis=0))
+    classifier = FaultClassifier(model)
+    distances = [classifier.healthy_distance(v) for v in vectors[:300]]
+    assert model["healthy_threshold"] == pytest.approx(np.percentile(distances, 99.9) * 1.5, rel=1e-9)
+
+
+def test_a_window_near_the_healthy_class_is_healthy_with_its_confidence():
+    classifier = fit_model()
+    verdict = classifier.classify(features_of(CENTRES["healthy"]))
+    assert verdict.verdict is VerdictKind.HEALTHY and (verdict.fault_type, verdict.stage) == ("", 0)
+    assert verdict.healthy_distance < classifier.threshold
+    assert verdict.confidence == pytest.approx(1 - verdict.healthy_distance / (2 * classifier.threshold))
+    assert "within the healthy range" in verdict.summary
+
+
+def test_a_window_at_a_fault_class_gets_its_type_and_stage():
+    classifier = fit_model()
+    for name in ("root_fracture_2", "root_fracture_4", "flank_fracture_2"):
+        verdict = classifier.classify(features_of(CENTRES[name]))
+        label = FaultLabel.parse(name)
+        assert verdict.verdict is VerdictKind.FAULT, name
+        assert (verdict.fault_type, verdict.stage) == (label.fault_type, label.stage), name
+        assert verdict.confidence > 0.99 and verdict.healthy_distance > classifier.threshold
+        assert verdict.summary.startswith(f"{label.fault_type} stage {label.stage}; distance")
+
+
+def test_between_two_types_the_type_is_undetermined_and_between_two_stages_the_stage():
+    classifier = fit_model()
+    between_types = 0.5 * (np.array(CENTRES["root_fracture_2"]) + np.array(CENTRES["flank_fracture_2"]))
+    verdict = classifier.classify(features_of(between_types))
+    assert verdict.verdict is VerdictKind.UNDETERMINED and (verdict.fault_type, verdict.stage) == ("", 0)
+    assert 0.2 < verdict.confidence < 0.8
+    assert "type undetermined (" in verdict.summary
+    between_stages = 0.5 * (np.array(CENTRES["root_fracture_2"]) + np.array(CENTRES["root_fracture_4"]))
+    verdict = classifier.classify(features_of(between_stages))
+    assert verdict.verdict is VerdictKind.FAULT and (verdict.fault_type, verdict.stage) == ("root_fracture", 0)
+    assert verdict.confidence > 0.99
+    assert "root_fracture, stage undetermined (stage " in verdict.summary
+
+
+def test_lower_confidence_thresholds_name_what_the_default_ones_leave_undetermined():
+    classifier = fit_model(type_confidence=0.3, stage_confidence=0.3)
+    between_stages = 0.5 * (np.array(CENTRES["root_fracture_2"]) + np.array(CENTRES["root_fracture_4"]))
+    verdict = classifier.classify(features_of(between_stages))
+    assert verdict.verdict is VerdictKind.FAULT and verdict.stage in (2, 4)
+    between_types = 0.5 * (np.array(CENTRES["root_fracture_2"]) + np.array(CENTRES["flank_fracture_2"]))
+    assert classifier.classify(features_of(between_types)).verdict is VerdictKind.FAULT
+
+
+# --- window monitor --------------------------------------------------------------------------------------
+def blocks(signal: np.ndarray, first: int = 0, size: int = 100, rate: float = RATE, channel: str = CHANNEL):
+    for start in range(0, signal.shape[0], size):
+        part = signal[start:start + size]
+        yield Waveform(part[:, None], rate, first + start, (channel,), ("m/s^2",), 0)
+
+
+def speed_history(seconds: float, frequency: float = FR) -> SpeedHistory:
+    history = SpeedHistory()
+    samples = np.full(int(seconds * 1000), 2 * math.pi * frequency)
+    history.add(Waveform(samples[:, None], 1000.0, 0, ("rotor_speed",), ("rad/s",), 0))
+    return history
+
+
+def mesh_signal(seconds: float, seed: int = 0) -> np.ndarray:
+    t = np.arange(int(seconds * RATE)) / RATE
+    noise = np.random.default_rng(seed).normal(0.0, 0.05, t.shape)
+    return np.sin(2 * math.pi * 21 * FR * t) + 0.1 * np.sin(2 * math.pi * 22 * FR * t) + noise
+
+
+def feed(monitor: WindowMonitor, signal: np.ndarray, history: SpeedHistory, **kwargs):
+    events = []
+    for block in blocks(signal, **kwargs):
+        events += monitor.add(block, history.shaft_frequency)
+    return events
+
+
+def test_windows_overlap_as_asked_and_the_first_is_not_judged():
+    monitor = WindowMonitor(1.0, 0.5, CHANNEL, AnalysisSettings(), None, baseline_windows=3)
+    events = feed(monitor, mesh_signal(3.0), speed_history(3.0))
+    assert [e.window_start for e in events] == [0, 10000, 20000, 30000, 40000]
+    assert all(e.window_samples == 20000 and not e.problem for e in events)
+    assert events[0].unjudged == "the speed is changing" and not any(e.unjudged for e in events[1:])
+    assert all(e.report[1] is None for e in events)  # no classifier: features only
+    assert all(e.report[0].shaft_frequency == pytest.approx(FR) for e in events)
+
+
+def test_the_baseline_is_learned_from_the_first_steady_windows():
+    monitor = WindowMonitor(1.0, 0.5, CHANNEL, AnalysisSettings(), None, baseline_windows=3)
+    events = feed(monitor, mesh_signal(3.0), speed_history(3.0))
+    ratios = [e.report[0].phase_area_ratio for e in events]
+    assert all(math.isnan(r) for r in ratios[:4]) and math.isfinite(ratios[4])  # windows 2-4 teach it
+    assert monitor.baseline.windows == 3 and ratios[4] > 0
+    none = WindowMonitor(1.0, 0.5, CHANNEL, AnalysisSettings(), None, baseline_windows=0)
+    feed(none, mesh_signal(3.0), speed_history(3.0))
+    assert none.baseline is None
+
+
+def test_a_changing_speed_leaves_windows_unjudged():
+    history = SpeedHistory()
+    ramp = 2 * math.pi * np.linspace(FR, 1.1 * FR, 3000)  # +10 % over 3 s: more than STEADY per half window
+    history.add(Waveform(ramp[:, None], 1000.0, 0, ("rotor_speed",), ("rad/s",), 0))
+    monitor = WindowMonitor(1.0, 0.5, CHANNEL, AnalysisSettings(), None)
+    events = feed(monitor, mesh_signal(3.0), history)
+    assert STEADY == 0.01
+    assert all(e.unjudged == "the speed is changing" for e in events)
+
+
+def test_gaps_rewinds_rate_changes_and_missing_channels_are_reported():
+    monitor = WindowMonitor(1.0, 0.5, CHANNEL, AnalysisSettings(), None)
+    history = speed_history(10.0)
+    signal = mesh_signal(0.5)
+    assert feed(monitor, signal, history) == []
+    gap = feed(monitor, signal[:100], history, first=10400)
+    assert [e.problem for e in gap] == ["gap of 400 samples before sample 10400: the window restarts"]
+    back = feed(monitor, signal[:100], history, first=5000)
+    assert [e.problem for e in back] == ["stream went back by 5500 samples before sample 5000: the window restarts"]
+    rate = feed(monitor, signal[:100], history, first=5100, rate=10000.0)
+    assert [e.problem for e in rate] == ["sample rate changed from 20000 to 10000 Hz: analysis restarts"]
+    missing = feed(monitor, signal[:100], history, first=5200, channel="gear_accel_y", rate=10000.0)
+    assert [e.problem for e in missing] == ["block has no channel 'pinion_accel_y' (it has gear_accel_y)"]
+
+
+def test_after_a_gap_the_next_window_starts_at_the_first_sample_after_it():
+    monitor = WindowMonitor(1.0, 0.5, CHANNEL, AnalysisSettings(), None)
+    history = speed_history(10.0)
+    feed(monitor, mesh_signal(0.5), history)
+    events = [e for e in feed(monitor, mesh_signal(1.2), history, first=30000) if not e.problem]
+    assert [e.window_start for e in events] == [30000]
+
+
+def test_a_shaft_frequency_outside_the_calibration_gives_no_verdict():
+    classifier = FaultClassifier.load()
+    low, high = classifier.shaft_frequency_range
+    slow = 0.5 * low
+    t = np.arange(int(3 * RATE)) / RATE
+    signal = np.sin(2 * math.pi * 21 * slow * t)
+    monitor = WindowMonitor(1.0, 0.5, CHANNEL, AnalysisSettings(), classifier)
+    events = feed(monitor, signal, speed_history(3.0, slow))
+    verdicts = [e.report[1] for e in events]
+    assert all(v.verdict is VerdictKind.NO_DATA for v in verdicts)
+    assert verdicts[1].summary == (f"no verdict: shaft frequency {slow:.1f} Hz outside the calibrated "
+                                   f"{low:.1f}-{high:.1f} Hz")
+    assert events[1].unjudged.startswith("shaft frequency")
+    assert monitor.baseline is None  # nothing judged, nothing learned
+
+
+def test_the_speed_history_gives_a_window_s_mean_only_when_it_covers_most_of_it():
+    history = SpeedHistory(keep=5.0)
+    speed = 2 * math.pi * np.concatenate([np.full(1000, 20.0), np.full(1000, 30.0)])
+    history.add(Waveform(speed[:, None], 1000.0, 0, ("rotor_speed",), ("rad/s",), 0))
+    assert history.shaft_frequency(0.0, 1.0) == pytest.approx(20.0)
+    assert history.shaft_frequency(0.5, 1.5) == pytest.approx(25.0)
+    assert history.shaft_frequency(1.5, 2.25) is None  # 0.5 s of 0.75 s covered: under 80 %
+    assert history.shaft_frequency(1.2, 2.0) == pytest.approx(30.0)
+    later = np.full(1000, 2 * math.pi * 40.0)
+    history.add(Waveform(later[:, None], 1000.0, 6000, ("rotor_speed",), ("rad/s",), 0))
+    assert history.shaft_frequency(0.0, 1.0) is None  # older than keep: forgotten
+    assert history.shaft_frequency(6.0, 7.0) == pytest.approx(40.0)
+
+
+def test_a_report_has_exactly_the_fields_of_the_fault_report_message():
+    classifier = FaultClassifier.load()
+    monitor = WindowMonitor(1.0, 0.5, CHANNEL, AnalysisSettings(), classifier)
+    events = feed(monitor, mesh_signal(2.0), speed_history(2.0))
+    fields = report_fields(events[1])
+    message = FaultReport(**fields)
+    assert message.window_first_sample_index == 10000 and message.window_sample_count == 20000
+    assert message.verdict == events[1].report[1].verdict.value
+    assert list(message.sideband_orders) == [-6, -5, -4, -3, -2, -1, 1, 2, 3, 4, 5, 6]
+    assert list(message.sideband_levels_db) == pytest.approx(
+        [events[1].report[0].sideband_levels_db[k] for k in message.sideband_orders])
+    assert message.shaft_frequency == pytest.approx(FR) and message.mesh_frequency == pytest.approx(21 * FR)
+    assert set(fields) == set(FaultReport.get_fields_and_field_types()) - {"header"}
+
+
+def test_the_second_mesh_sidebands_count_orders_up_to_3_and_a_missing_second_mesh_counts_0():
+    levels = {k: -float(abs(k)) * 10 for k in (-5, -4, -3, -2, -1, 1, 2, 3, 4, 5)}  # -10 ... -50 dB
+    features = features_of([-30.0, -12.0, 3, 0.5, 0.6, 0.7, 15.0, 0.0, 0.9])
+    features = WindowFeatures(**{**features.__dict__, "second_sideband_levels_db": levels, "second_mesh_level": 2.0,
+                                 "mesh_level": 20.0})
+    vector = feature_vector(features)
+    assert vector[7] == pytest.approx(-20.0)  # mean of the orders 1-3 on both sides
+    assert vector[6] == pytest.approx(20.0)  # 20 log10(20 / 2)
+    empty = WindowFeatures(**{**features.__dict__, "second_sideband_levels_db": {}})
+    assert feature_vector(empty)[7] == 0.0
+
+
+def lda_posterior(classifier: FaultClassifier, vector) -> np.ndarray:
+    """Linear discriminant analysis written out: softmax over -1/2 Mahalanobis^2 (pooled) + log prior."""
+    z = (np.asarray(vector, dtype=float) - classifier.offset) / classifier.scale
+    scores = np.array([-0.5 * (z - m) @ classifier.pooled_inverse @ (z - m) for m in classifier.means])
+    scores = scores + classifier.log_priors
+    weights = np.exp(scores - scores.max())
+    return weights / weights.sum()
+
+
+def test_the_type_confidence_is_the_lda_posterior_summed_over_the_type_s_stages():
+    classifier = fit_model()
+    a, b = np.array(CENTRES["root_fracture_2"], float), np.array(CENTRES["flank_fracture_2"], float)
+    # a point on the line between the two centres where the posterior is neither 0.5 nor 1
+    point = next(p for p in (a + t * (b - a) for t in np.linspace(0.45, 0.55, 401))
+                 if 0.6 < lda_posterior(classifier, p)[1] + lda_posterior(classifier, p)[2] < 0.9)
+    posterior = lda_posterior(classifier, point)
+    verdict = classifier.classify(features_of(point))
+    by_type = {}
+    for label, p in zip(classifier.classes, posterior):
+        by_type[label.fault_type] = by_type.get(label.fault_type, 0.0) + p
+    assert 0.6 < max(by_type.values()) < 0.9
+    assert verdict.confidence == pytest.approx(max(by_type.values()), rel=1e-9)
+    assert verdict.healthy_distance == pytest.approx(classifier.healthy_distance(np.asarray(point)), rel=1e-12)
+    if verdict.verdict is VerdictKind.UNDETERMINED:
+        first, second = sorted(by_type.items(), key=lambda item: -item[1])[:2]
+        assert verdict.summary.startswith(f"fault; type undetermined ({first[0]} {first[1]:.2f}, "
+                                          f"{second[0]} {second[1]:.2f}); distance {verdict.healthy_distance:.1f}")
+
+
+def test_priors_weigh_the_classes():
+    model = fitted()
+    tilted = dict(model, priors=[0.02, 0.49, 0.49])  # flank_fracture_2 rare
+    point = 0.5 * (np.array(CENTRES["root_fracture_2"]) + np.array(CENTRES["flank_fracture_2"]))
+    verdict = FaultClassifier(tilted).classify(features_of(point))
+    assert verdict.fault_type == "root_fracture" or verdict.verdict is VerdictKind.UNDETERMINED
+    posterior = lda_posterior(FaultClassifier(tilted), point)
+    assert posterior[0] < 0.1  # the rare class loses at the midpoint
+
+
+def test_a_window_far_from_every_class_still_gets_a_finite_verdict():
+    classifier = fit_model()
+    far = np.array(CENTRES["root_fracture_4"], dtype=float) + 60.0
+    verdict = classifier.classify(features_of(far))
+    assert verdict.verdict in (VerdictKind.FAULT, VerdictKind.UNDETERMINED)
+    assert math.isfinite(verdict.confidence)
+
+
+def test_a_model_without_a_calibrated_range_takes_any_shaft_frequency():
+    model = dict(fitted())
+    model.pop("shaft_frequency_range_hz", None)
+    assert FaultClassifier(model).shaft_frequency_range == (0.0, float("inf"))
+    model["shaft_frequency_range_hz"] = [10.0, 40.0]
+    assert FaultClassifier(model).shaft_frequency_range == (10.0, 40.0)
+
+
+def test_label_refusals_say_what_a_label_is():
+    for text in ("root_fracture_x", "_2", "pitting", "healthy_0"):
+        with pytest.raises(ValueError, match=f"^a fault label is 'healthy' or '<fault_type>_<stage>', got '{text}'$"):
+            FaultLabel.parse(text)
+    with pytest.raises(ValueError, match="^unknown fault type 'pitting'; known: healthy, root_fracture, "
+                                         "flank_fracture, interior_fatigue$"):
+        FaultLabel("pitting", 1)
+
+
+def test_a_window_is_cut_from_the_stream_exactly():
+    from fault_detector_node.analysis import analyse_window
+
+    signal = mesh_signal(1.5)
+    monitor = WindowMonitor(1.0, 0.5, CHANNEL, AnalysisSettings(), None)
+    events = feed(monitor, signal, speed_history(3.0))
+    expected, _ = analyse_window(signal[:20000], RATE, FR)
+    assert events[0].report[0].rms == expected.rms and events[0].report[0].kurtosis == expected.kurtosis
+
+
+def test_a_gap_of_one_sample_is_a_gap():
+    monitor = WindowMonitor(1.0, 0.5, CHANNEL, AnalysisSettings(), None)
+    history = speed_history(10.0)
+    feed(monitor, mesh_signal(0.01), history)
+    assert [e.problem for e in feed(monitor, mesh_signal(0.01), history, first=201)] == [
+        "gap of 1 samples before sample 201: the window restarts"]
+
+
+def test_a_speed_within_one_percent_between_windows_is_steady():
+    history = SpeedHistory()
+    drift = 2 * math.pi * np.linspace(FR, 1.003 * FR, 3000)  # +0.3 % over 3 s: 0.05 % per half window
+    history.add(Waveform(drift[:, None], 1000.0, 0, ("rotor_speed",), ("rad/s",), 0))
+    monitor = WindowMonitor(1.0, 0.5, CHANNEL, AnalysisSettings(), None)
+    events = feed(monitor, mesh_signal(3.0), history)
+    assert [bool(e.unjudged) for e in events] == [True, False, False, False, False]
+
+
+def test_the_speed_history_covers_a_window_from_several_blocks():
+    history = SpeedHistory()
+    for first in range(0, 2000, 100):  # 0.1 s blocks
+        history.add(Waveform(np.full((100, 1), 2 * math.pi * 25.0), 1000.0, first, ("rotor_speed",), ("rad/s",), 0))
+    assert history.shaft_frequency(0.25, 1.25) == pytest.approx(25.0)
+
+
+def test_no_data_verdicts_name_nothing():
+    classifier = FaultClassifier.load()
+    monitor = WindowMonitor(1.0, 0.5, CHANNEL, AnalysisSettings(), classifier)
+    first = feed(monitor, mesh_signal(1.0), speed_history(3.0))[0].report[1]
+    assert (first.verdict, first.fault_type, first.stage, first.confidence) == (VerdictKind.NO_DATA, "", 0, 0.0)
+    assert math.isnan(first.healthy_distance) and first.summary == "no verdict: the speed is changing"
+
+
+def classifier_for_mesh_signals() -> FaultClassifier:
+    """A classifier whose healthy class is made of mesh_signal windows and whose one fault class is far off."""
+    from fault_detector_node.analysis import analyse_window
+
+    healthy = np.array([feature_vector(analyse_window(mesh_signal(1.0, seed), RATE, FR)[0]) for seed in range(40)])
+    fault = healthy + np.array([20.0, 20.0, 4, 0.5, 0.5, 1.0, -10.0, 10.0, 1.0])
+    labels = [FaultLabel()] * 40 + [FaultLabel("root_fracture", 3)] * 40
+    return FaultClassifier(fit(np.concatenate([healthy, fault]), labels, margin=3.0))
+
+
+def test_the_live_baseline_comes_from_the_first_three_steady_windows_that_look_healthy():
+    classifier = classifier_for_mesh_signals()
+    settings = AnalysisSettings(phase_cell=0.5)
+    monitor = WindowMonitor(1.0, 0.5, CHANNEL, settings, classifier)  # baseline_windows defaults to 3
+    events = feed(monitor, mesh_signal(3.0), speed_history(3.0))
+    assert [e.report[1].verdict for e in events[1:]] == [VerdictKind.HEALTHY] * 4
+    assert monitor.baseline.windows == 3
+    from fault_detector_node.analysis import learn_baseline
+
+    expected = learn_baseline([mesh_signal(3.0)[s:s + 20000] for s in (10000, 20000, 30000)], RATE, [FR] * 3,
+                              settings)
+    for name in ("displacement_std", "velocity_std", "phase_area", "residual_variance", "windows"):
+        assert getattr(monitor.baseline, name) == pytest.approx(getattr(expected, name), rel=1e-12), name
+    faulty = WindowMonitor(1.0, 0.5, CHANNEL, settings, classifier)
+    feed(faulty, 20 * mesh_signal(3.0) + np.sin(2 * math.pi * 7 * FR * np.arange(60000) / RATE) * 30,
+         speed_history(3.0))
+    assert faulty.baseline is None  # nothing looked healthy

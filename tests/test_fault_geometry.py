@@ -1,0 +1,144 @@
+"""The crack geometry of every fault stage against the paper's case equations (10)-(23), written out here.
+
+For each meshing-position case the section thickness t(x) of the tooth is built from the case's rules (the
+code) and compared with the thickness the paper's equations give for that case: 2 h_x where intact,
+h_x - h_1 in the ligament beside the upper TFF branch (eq. 11), h_x + h_1 behind it (eq. 12), h_x + h_2 beside
+the lower branch (eq. 16), h_x - h_2 on the strip below it (eq. 18), 2 h_x - 2 h_1 across the TIFF crack
+(eq. 22), 2 h_0 for its ligament (eq. 23); h_1 = (x - d_2) tan gamma and h_2 = (d_2 - x) tan beta for TFF,
+h_1 = (d_8 - x) tan gamma for TIFF.
+"""
+import math
+import re
+
+import numpy as np
+import pytest
+
+from drivetrain_model.faults import (Fault, FaultType, FlankFractureGeometry, InteriorFatigueGeometry,
+                                     RootCrackGeometry, flank_fracture_points, meshing_cases)
+from drivetrain_model.geometry import GearPairParameters, ToothProfile
+
+PROFILE = ToothProfile(GearPairParameters().pinion)
+TIP = PROFILE.x_tip + 1e-9
+X = np.linspace(0.0, PROFILE.x_tip, 1501)[:-1] + 0.5 * PROFILE.x_tip / 1500  # section midpoints
+H = PROFILE.half_thickness(X)
+
+
+def thickness(case) -> np.ndarray:
+    t = 2.0 * H
+    for rule in case.rules:
+        inside = (X >= rule.x_lo) & (X < rule.x_hi)
+        t = np.where(inside, rule.thickness(X, H), t)
+    return t
+
+
+def between(lo, hi):
+    return (X >= lo) & (X < hi)
+
+
+def check(cases, expected):
+    """expected: [(d_lo, d_hi, name, thickness or None), ...]"""
+    assert [c.name for c in cases] == [n for _, _, n, _ in expected]
+    for case, (d_lo, d_hi, name, t) in zip(cases, expected):
+        assert (case.d_lo, case.d_hi) == (pytest.approx(d_lo, abs=1e-15), pytest.approx(d_hi, abs=1e-15)), name
+        if t is None:
+            assert case.rules is None, name
+        else:
+            np.testing.assert_allclose(thickness(case), t, rtol=1e-12, atol=1e-15, err_msg=name)
+
+
+def test_the_healthy_tooth_is_one_intact_case():
+    check(meshing_cases(Fault(), PROFILE), [(0.0, TIP, "healthy", 2 * H)])
+
+
+@pytest.mark.parametrize("angle", [45.0, 30.0])
+def test_the_root_crack_runs_straight_to_the_centre_line_and_then_toward_the_opposite_root(angle):
+    geo = RootCrackGeometry(angle=math.radians(angle))
+    h0 = float(PROFILE.half_thickness(0.0))
+    cot = 1.0 / math.tan(geo.angle)
+    for stage, f in zip((1, 2, 3), geo.path_fractions):
+        if f <= 0.5:  # the crack tip on its way from the loaded root (h0) to the centre line
+            y_tip, x_peak = h0 * (1 - 2 * f), 2 * f * h0 * cot
+        else:  # past the centre line: the tip's distance below it grows, the limiting line's top stays
+            y_tip, x_peak = -h0 * (2 * f - 1), h0 * cot
+        t = np.where(X < x_peak, H + y_tip, 2 * H)
+        check(meshing_cases(Fault(FaultType.ROOT_FRACTURE, stage, root_crack=geo), PROFILE),
+              [(0.0, TIP, f"TRF {stage}", t)])
+    check(meshing_cases(Fault(FaultType.ROOT_FRACTURE, 4, root_crack=geo), PROFILE),
+          [(0.0, TIP, "TRF 4: tooth broken off", None)])
+
+
+def test_the_flank_fracture_points_are_where_the_branches_meet_the_flanks():
+    geo = FlankFractureGeometry()
+    points = flank_fracture_points(geo, PROFILE)
+    assert points["d1"] == PROFILE.d1 and points["d2"] == geo.d2
+    assert (points["d4"], points["d6"]) == (geo.d4, geo.d6)
+    d3, d5 = points["d3"], points["d5"]
+    assert (d3 - geo.d2) * math.tan(geo.gamma) == pytest.approx(float(PROFILE.half_thickness(d3)), abs=1e-12)
+    assert (geo.d2 - d5) * math.tan(geo.beta) == pytest.approx(float(PROFILE.half_thickness(d5)), abs=1e-12)
+    assert d5 < points["d1"] < geo.d2 < geo.d4 < geo.d6 < d3 < PROFILE.x_tip
+
+
+@pytest.mark.parametrize("gamma, beta", [(26.0, 60.0), (20.0, 50.0)])
+def test_every_flank_fracture_case_has_the_sections_of_its_equation(gamma, beta):
+    geo = FlankFractureGeometry(gamma=math.radians(gamma), beta=math.radians(beta))
+    p = flank_fracture_points(geo, PROFILE)
+    d1, d2, d3, d4, d5, d6 = (p[k] for k in ("d1", "d2", "d3", "d4", "d5", "d6"))
+    h1 = (X - d2) * math.tan(geo.gamma)
+    h2 = (d2 - X) * math.tan(geo.beta)
+    intact = 2 * H
+    above = X >= d2
+    ligament = np.where(above, H - h1, intact)  # eq. (11), (14)
+    cases = lambda stage: meshing_cases(Fault(FaultType.FLANK_FRACTURE, stage, flank_fracture=geo), PROFILE)  # noqa
+    check(cases(1), [(0.0, d2, "TFF 1 case 1", intact), (d2, d6, "TFF 1 case 2", ligament),
+                     (d6, TIP, "TFF 1 case 3", np.where(between(d2, d6), H + h1, intact))])
+    check(cases(2), [(0.0, d2, "TFF 2 case 1", intact), (d2, d3, "TFF 2 case 2", ligament),
+                     (d3, TIP, "TFF 2 case 3", np.where(between(d2, d3), H + h1, intact))])
+    below3 = np.where(between(d1, d2), H + h2, intact)  # eq. (16): the lower branch reaches the base circle
+    check(cases(3), [(0.0, d2, "TFF 3 case 1", below3),
+                     (d2, d4, "TFF 3 case 2", np.where(above, H - h1, below3)),
+                     (d4, d3, "TFF 3 case 3: spalled", None),
+                     (d3, TIP, "TFF 3 case 4", np.where(between(d1, d2), H - h2,
+                                                        np.where(between(d2, d3), H + h1, intact)))])
+    below4 = np.where(between(d5, d2), H + h2, intact)  # eq. (19): down to the unloaded flank at d5
+    check(cases(4), [(0.0, d2, "TFF 4 case 1", below4),
+                     (d2, d4, "TFF 4 case 2", np.where(above, H - h1, below4)),
+                     (d4, TIP, "TFF 4 case 3: fractured", None)])
+
+
+@pytest.mark.parametrize("gamma", [67.0, 60.0])
+def test_every_interior_fatigue_case_has_the_sections_of_its_equation(gamma):
+    geo = InteriorFatigueGeometry(gamma=math.radians(gamma))
+    d7, d8, d9 = geo.d7, geo.d8, geo.d9
+    h1 = (d8 - X) * math.tan(geo.gamma)
+    intact = 2 * H
+    cases = lambda stage: meshing_cases(Fault(FaultType.INTERIOR_FATIGUE, stage, interior_fatigue=geo),  # noqa
+                                        PROFILE)
+    check(cases(1), [(0.0, d7, "TIFF 1 case 1", intact),
+                     (d7, d8, "TIFF 1 case 2", np.where(X >= d7, 2 * H - 2 * h1, intact)),
+                     (d8, TIP, "TIFF 1 case 3", np.where(between(d7, d8), 2 * geo.h0, intact))])
+    check(cases(2), [(0.0, d9, "TIFF 2 case 1", intact), (d9, TIP, "TIFF 2 case 2: segment broken away", None)])
+
+
+def test_crack_geometry_against_the_paper_s_order_is_refused_with_the_values():
+    with pytest.raises(ValueError) as refused:
+        flank_fracture_points(FlankFractureGeometry(d4=12.5e-3, d6=12.5e-3), PROFILE)
+    assert str(refused.value).startswith("flank fracture geometry must satisfy d5 < d1 < d2 < d4 < d6 < d3 < tip, "
+                                         "got d5 = ")
+    assert "d4 = 12.50 mm, d6 = 12.50 mm, d3 = 15.60 mm" in str(refused.value)
+    with pytest.raises(ValueError, match=re.escape("crack geometry: the upper branch meeting the loaded flank "
+                                                   "does not happen between x = 7.00 and 18.30 mm")):
+        flank_fracture_points(FlankFractureGeometry(gamma=math.radians(5.0)), PROFILE)
+    with pytest.raises(ValueError, match=re.escape("crack geometry: the lower branch meeting the unloaded flank "
+                                                   "does not happen between x = 0.00 and 7.00 mm")):
+        flank_fracture_points(FlankFractureGeometry(beta=math.radians(10.0)), PROFILE)
+    with pytest.raises(ValueError, match=re.escape("interior fatigue geometry must satisfy d9 < d7 < d8 < tip, "
+                                                   "got d9 = 9.00, d7 = 8.85, d8 = 11.00 mm")):
+        meshing_cases(Fault(FaultType.INTERIOR_FATIGUE, 1, interior_fatigue=InteriorFatigueGeometry(d9=9.0e-3)),
+                      PROFILE)
+    with pytest.raises(ValueError, match=re.escape("interior fatigue crack wider than the tooth: need (d8 - d7) "
+                                                   "tan(gamma) < h_x(d7) and h0 < h_x(d8)")):
+        meshing_cases(Fault(FaultType.INTERIOR_FATIGUE, 1, interior_fatigue=InteriorFatigueGeometry(h0=8e-3)),
+                      PROFILE)
+    with pytest.raises(ValueError, match="wider than the tooth"):
+        meshing_cases(Fault(FaultType.INTERIOR_FATIGUE, 1,
+                            interior_fatigue=InteriorFatigueGeometry(gamma=math.radians(80.0))), PROFILE)
