@@ -3,7 +3,7 @@ SHELL := /bin/bash
 RUN := tools/in_env.sh
 PYTEST_ARGS ?=
 
-.PHONY: setup test demo bench figures calibrate evaluate bags fem-report lock clean
+.PHONY: setup test demo bench figures calibrate evaluate bags fem-report mutation lock clean
 
 setup:
 	@tools/setup_env.sh
@@ -32,6 +32,9 @@ bags: setup
 
 fem-report: setup
 	@$(RUN) python -m drivetrain_lab.fem_report
+
+mutation: setup
+	@$(RUN) python -m drivetrain_lab.mutation
 
 lock:
 	@tools/setup_env.sh lock

@@ -408,3 +408,39 @@ def test_inverter_lines_are_read_only_when_the_upper_one_lies_below_nyquist():
         t = np.arange(int(rate)) / rate
         features, _ = analyse_window(np.sin(2 * np.pi * FM * t), rate, FR)
         assert len(features.inverter_lines) == expected, rate
+
+
+def test_by_default_a_line_is_read_and_located_within_one_bin():
+    spectrum = amplitude_spectrum(tone(617.0, 1.0) + tone(619.0, 10.0), RATE, "hann")
+    assert spectrum.line(616.0) == pytest.approx(1.0, rel=1e-6)  # 615-617 Hz: the 619 Hz lobe reaches 618
+    assert spectrum.peak_frequency(616.0) == 617.0
+
+
+def test_an_offset_changes_no_time_domain_feature():
+    from fault_detector_node.analysis import entry_transient_deficit
+
+    window = gearbox_like()
+    plain, signals = analyse_window(window, RATE, FR)
+    shifted, _ = analyse_window(window + 7.0, RATE, FR)
+    for name in ("rms", "kurtosis", "crest_factor", "fm4", "na4", "entry_transient_deficit"):
+        assert getattr(shifted, name) == pytest.approx(getattr(plain, name), rel=1e-6), name
+    assert fourth_moment_ratio(tone(FM, 1.0) + 5.0) == pytest.approx(1.5, rel=1e-3)
+    assert set(signals) == {"spectrum", "tsa", "velocity", "displacement"}
+    assert plain.entry_transient_deficit == entry_transient_deficit(signals["tsa"], Z, AnalysisSettings().entry_window)
+
+
+def test_an_odd_tsa_length_keeps_its_length():
+    difference, residual = tsa_signals(np.sin(7 * np.arange(1029) / 1029 * 2 * np.pi), Z)
+    assert difference.shape == residual.shape == (1029,)
+
+
+def test_the_second_mesh_line_is_read_whenever_it_lies_below_nyquist():
+    rate = 2 * (2 * FM) + 40.0
+    t = np.arange(int(rate)) / rate
+    features, _ = analyse_window(np.sin(2 * np.pi * FM * t) + 0.5 * np.sin(2 * np.pi * 2 * FM * t), rate, FR)
+    assert features.second_mesh_level == pytest.approx(0.5, rel=2e-3)
+
+
+def test_a_baseline_needs_a_window():
+    with pytest.raises(ValueError, match="^a baseline needs at least one healthy window$"):
+        learn_baseline([], RATE, [])

@@ -99,6 +99,11 @@ def test_fit_stores_its_classes_features_threshold_and_uniform_priors():
     np.testing.assert_allclose(model["scale"], vectors.std(axis=0) + 1e-9)
     healthy = (vectors[:300] - vectors.mean(axis=0)) / (vectors.std(axis=0) + 1e-9)
     np.testing.assert_allclose(model["healthy_mean"], healthy[:, :DETECTION_FEATURES].mean(axis=0))
+    z = (vectors - vectors.mean(axis=0)) / (vectors.std(axis=0) + 1e-9)
+    residuals = np.concatenate([z[300 * i:300 * (i + 1)] - z[300 * i:300 * (i + 1)].mean(axis=0) for i in (2, 1, 3)])
+    np.testing.assert_allclose(model["pooled_covariance"], np.cov(residuals.T) + 1e-6 * np.eye(9), rtol=1e-9)
+    np.testing.assert_allclose(model["healthy_covariance"], np.cov(z[:300, :DETECTION_FEATURES].T) + 1e-6 * np.eye(8),
+                               rtol=1e-9)
     classifier = FaultClassifier(model)
     distances = [classifier.healthy_distance(v) for v in vectors[:300]]
     assert model["healthy_threshold"] == pytest.approx(np.percentile(distances, 99.9) * 1.5, rel=1e-9)
@@ -135,7 +140,11 @@ def test_between_two_types_the_type_is_undetermined_and_between_two_stages_the_s
     verdict = classifier.classify(features_of(between_stages))
     assert verdict.verdict is VerdictKind.FAULT and (verdict.fault_type, verdict.stage) == ("root_fracture", 0)
     assert verdict.confidence > 0.99
-    assert "root_fracture, stage undetermined (stage " in verdict.summary
+    assert verdict.healthy_distance == pytest.approx(classifier.healthy_distance(between_stages), rel=1e-12)
+    posterior = lda_posterior(classifier, between_stages)  # classes: flank_fracture_2, root_fracture_2, _4
+    stages = sorted(((2, posterior[1]), (4, posterior[2])), key=lambda item: -item[1])
+    likely = ", ".join(f"stage {s}: {p / (posterior[1] + posterior[2]):.2f}" for s, p in stages)
+    assert verdict.summary.startswith(f"root_fracture, stage undetermined ({likely}); distance")
 
 
 def test_lower_confidence_thresholds_name_what_the_default_ones_leave_undetermined():
@@ -299,19 +308,20 @@ def test_the_type_confidence_is_the_lda_posterior_summed_over_the_type_s_stages(
     a, b = np.array(CENTRES["root_fracture_2"], float), np.array(CENTRES["flank_fracture_2"], float)
     # a point on the line between the two centres where the posterior is neither 0.5 nor 1
     point = next(p for p in (a + t * (b - a) for t in np.linspace(0.45, 0.55, 401))
-                 if 0.6 < lda_posterior(classifier, p)[1] + lda_posterior(classifier, p)[2] < 0.9)
+                 if 0.6 < lda_posterior(classifier, p)[1] + lda_posterior(classifier, p)[2] < 0.75)
     posterior = lda_posterior(classifier, point)
     verdict = classifier.classify(features_of(point))
     by_type = {}
     for label, p in zip(classifier.classes, posterior):
         by_type[label.fault_type] = by_type.get(label.fault_type, 0.0) + p
-    assert 0.6 < max(by_type.values()) < 0.9
+    assert 0.6 < max(by_type.values()) < 0.75
+    assert verdict.verdict is VerdictKind.UNDETERMINED  # under the 0.8 type confidence
     assert verdict.confidence == pytest.approx(max(by_type.values()), rel=1e-9)
     assert verdict.healthy_distance == pytest.approx(classifier.healthy_distance(np.asarray(point)), rel=1e-12)
-    if verdict.verdict is VerdictKind.UNDETERMINED:
-        first, second = sorted(by_type.items(), key=lambda item: -item[1])[:2]
-        assert verdict.summary.startswith(f"fault; type undetermined ({first[0]} {first[1]:.2f}, "
-                                          f"{second[0]} {second[1]:.2f}); distance {verdict.healthy_distance:.1f}")
+    first, second = sorted(by_type.items(), key=lambda item: -item[1])
+    assert first[0] == "root_fracture"
+    assert verdict.summary.startswith(f"fault; type undetermined ({first[0]} {first[1]:.2f}, "
+                                      f"{second[0]} {second[1]:.2f}); distance {verdict.healthy_distance:.1f}")
 
 
 def test_priors_weigh_the_classes():
@@ -418,3 +428,23 @@ def test_the_live_baseline_comes_from_the_first_three_steady_windows_that_look_h
     feed(faulty, 20 * mesh_signal(3.0) + np.sin(2 * math.pi * 7 * FR * np.arange(60000) / RATE) * 30,
          speed_history(3.0))
     assert faulty.baseline is None  # nothing looked healthy
+
+
+def test_model_file_problems_say_what_is_wrong(tmp_path):
+    from fault_detector_node.classifier import ModelError
+
+    (tmp_path / "text.json").write_text("not json")
+    with pytest.raises(ModelError, match=f"^the classifier model {tmp_path / 'text.json'} is not JSON: Expecting"):
+        FaultClassifier.load(tmp_path / "text.json")
+    (tmp_path / "empty.json").write_text("{}")
+    with pytest.raises(ModelError, match=f"^the classifier model {tmp_path / 'empty.json'} is incomplete or "
+                                         r"malformed \(KeyError: 'feature_names'\)$"):
+        FaultClassifier.load(tmp_path / "empty.json")
+
+
+def test_a_missing_channel_names_the_ones_there_are():
+    monitor = WindowMonitor(1.0, 0.5, CHANNEL, AnalysisSettings(), None)
+    block = Waveform(np.zeros((10, 2)), RATE, 0, ("gear_accel_x", "gear_accel_y"), ("m/s^2",) * 2, 0)
+    assert [e.problem for e in monitor.add(block, speed_history(1.0).shaft_frequency)] == [
+        "block has no channel 'pinion_accel_y' (it has gear_accel_x, gear_accel_y)"]
+    assert SpeedHistory().keep == 30.0

@@ -277,3 +277,17 @@ def test_before_the_first_block_nothing_is_in_flight():
     assert one.start().torque.shape == (1,)
     with pytest.raises(ValueError, match="^a block holds at least one step, got 0$"):
         MotorExchange(MotorModel(CONFIG.dt), 0)
+
+
+def test_the_answer_is_the_block_s_mean_shaft_speed_and_mesh_torque():
+    gear = GearExchange(CONFIG)
+    step = gear.on_torque(0, torque_blocks(1)[0])
+    assert step.answer.shaft == step.fine.shaft_measurement(CONFIG.pair.pinion.base_radius)
+    gear.set_noise(0.0)  # no noise is a noise level too
+
+
+def test_speed_samples_at_every_step():
+    from drivetrain_model.exchange import TorqueBlock
+
+    first, samples = TorqueBlock(40, np.zeros(10), np.arange(10.0)).speed_samples(1)
+    assert first == 41 and samples.tolist() == list(np.arange(10.0))

@@ -234,3 +234,43 @@ def test_tooth_j_is_where_tooth_0_was_j_mesh_periods_earlier():
         np.testing.assert_allclose(later, MESH.contact_position(angles, 0), equal_nan=True, atol=1e-12)
     assert MESH.contact_position(0.0, 0) == pytest.approx(MESH.s_start)
     assert np.isnan(MESH.contact_position(MESH.mesh_angle * 0.5, 1))  # tooth 1 enters half a period later
+
+
+def test_a_faulty_table_equals_the_healthy_one_wherever_the_faulty_tooth_is_out_of_mesh():
+    healthy = mesh_stiffness(PAIR)
+    for fault in (Fault("root_fracture", 4), Fault("flank_fracture", 3), Fault("interior_fatigue", 2)):
+        faulty = mesh_stiffness(PAIR, fault)
+        out = np.isnan(MESH.contact_position(faulty.angles, 0))
+        assert out.mean() > 0.9
+        np.testing.assert_array_equal(faulty.stiffness[out], healthy.stiffness[out])
+        assert not np.array_equal(faulty.stiffness[~out], healthy.stiffness[~out])
+
+
+def test_the_table_interpolates_periodically_across_a_full_turn():
+    table = mesh_stiffness(PAIR, Fault("flank_fracture", 2))
+    step = table.resolution
+    last, first = table.stiffness[-1], table.stiffness[0]
+    assert table(2 * math.pi - 0.5 * step) == pytest.approx(0.5 * (last + first), rel=1e-12)
+    assert table(-0.5 * step) == pytest.approx(0.5 * (last + first), rel=1e-12)
+    assert table(4 * math.pi + 3 * step) == pytest.approx(table.stiffness[3], rel=1e-12)
+
+
+def test_the_iso_6336_single_stiffness_of_21_57_teeth_worked_by_hand():
+    # q' = 0.04723 + 0.15551 / 21 + 0.25791 / 57 = 0.059160 mm um/N; c' = 0.8 / q' = 13.523 N/(mm um)
+    assert iso6336_single_stiffness(PAIR) == pytest.approx(13.523e9, rel=1e-4)
+
+
+def test_the_gear_body_polynomial_is_used_without_warning_inside_its_fitted_range():
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        PairStiffnessModel(PAIR)
+
+
+def test_a_contact_in_one_case_alone_is_as_stiff_as_within_the_whole_path():
+    model = PairStiffnessModel(PAIR, Fault("flank_fracture", 2))
+    path = np.linspace(MESH.s_start, MESH.s_end, 401)
+    whole = model.stiffness(path)
+    for i in (5, 200, 395):  # single contacts in different meshing cases
+        assert model.stiffness(path[i:i + 1])[0] == pytest.approx(whole[i], rel=1e-12)

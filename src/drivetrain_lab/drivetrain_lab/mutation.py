@@ -1,0 +1,326 @@
+"""Mutation testing of the pure cores with mutmut, module by module within a time budget; writes docs/mutation.md.
+
+mutmut expects a package under ``src/<package>`` and imports it by that path, while the colcon packages here
+live at ``src/<package>/<package>``. Each module is therefore run in a staging folder of its own
+(``out/mutation/<package>.<module>``): the package's sources under ``src/<package>``, the repository's tests,
+pytest.ini and a ``setup.cfg`` that tells mutmut which one file to mutate and which fast tests cover it.
+mutmut puts the mutated copy first on sys.path, so the tests import it instead of the installed package.
+
+The numba kernels (inverter, induction motor, gear dynamics) are not mutated here: mutmut rewrites every
+function into a Python trampoline, which numba cannot compile, and with the jit disabled the tests that drive
+the kernels run for hours. They are tested through closed forms and the pure-Python oracle the benchmark
+checks them against (bench/dynamics.py: solve_ivp on the kernels' own ``py_func``).
+
+Usage: make mutation, or python -m drivetrain_lab.mutation [--budget 900] [module ...]
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import shutil
+import subprocess
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[3]  # the repository, from the source tree
+STAGING = REPO / "out" / "mutation"
+REPORT = REPO / "docs" / "mutation.md"
+RESULTS = REPO / "docs" / "mutation.json"
+
+
+@dataclass(frozen=True)
+class Target:
+    package: str
+    module: str  # file name in the package
+    tests: tuple[str, ...]  # pytest selections (paths relative to the repository, ::names allowed)
+
+    @property
+    def key(self) -> str:
+        return f"{self.package}.{self.module[:-3]}"
+
+
+STIFFNESS_TESTS = ("tests/test_mesh_stiffness.py", "tests/test_closed_forms.py", "tests/test_fault_geometry.py")
+SIGNAL_TESTS = ("tests/test_detector_signals.py",)
+DETECTOR_UNIT_TESTS = ("tests/test_detector_units.py",
+                       "tests/test_detector.py::test_a_model_fitted_on_other_features_is_refused_on_load",
+                       "tests/test_detector.py::test_the_verdicts_are_the_report_message_s_constants")
+TARGETS = [
+    Target("drivetrain_model", "geometry.py", STIFFNESS_TESTS),
+    Target("drivetrain_model", "faults.py", STIFFNESS_TESTS),
+    Target("drivetrain_model", "mesh_stiffness.py", STIFFNESS_TESTS),
+    Target("drivetrain_model", "parameters.py", ("tests/test_model_parameters.py",)),
+    Target("drivetrain_model", "accelerometer.py", ("tests/test_accelerometer.py",)),
+    Target("drivetrain_model", "exchange.py", ("tests/test_exchange.py",)),
+    Target("fault_detector_node", "spectrum.py", SIGNAL_TESTS),
+    Target("fault_detector_node", "analysis.py",
+           SIGNAL_TESTS + ("tests/test_detector.py::test_entry_transient_deficit_of_a_synthetic_tsa",)),
+    Target("fault_detector_node", "classifier.py", DETECTOR_UNIT_TESTS),
+    Target("fault_detector_node", "monitor.py", DETECTOR_UNIT_TESTS),
+    Target("fault_detector_node", "labels.py", DETECTOR_UNIT_TESTS),
+]
+STATUSES = ("killed", "survived", "no tests", "timeout", "suspicious", "skipped", "segfault", "check was interrupted by user",
+            "not checked")
+
+
+def stage(target: Target) -> Path:
+    folder = STAGING / target.key
+    if folder.exists():
+        shutil.rmtree(folder)
+    shutil.copytree(REPO / "src" / target.package / target.package, folder / "src" / target.package,
+                    ignore=shutil.ignore_patterns("__pycache__"))
+    shutil.copytree(REPO / "tests", folder / "tests", ignore=shutil.ignore_patterns("__pycache__"))
+    shutil.copy(REPO / "pytest.ini", folder / "pytest.ini")
+    selection = "\n    ".join(target.tests)
+    (folder / "setup.cfg").write_text(f"""[mutmut]
+source_paths = src/
+only_mutate = src/{target.package}/{target.module}
+pytest_add_cli_args_test_selection =
+    {selection}
+pytest_add_cli_args = -p no:cacheprovider -x -q
+""")
+    return folder
+
+
+def run(target: Target, budget: float) -> dict:
+    folder = stage(target)
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(STAGING / "numba_cache"))
+    started = time.monotonic()
+    try:
+        subprocess.run([sys.executable, "-m", "mutmut", "run", "--max-children", "2"], cwd=folder, env=env,
+                       timeout=budget, capture_output=True, text=True)
+        complete = True
+    except subprocess.TimeoutExpired:
+        complete = False
+    listing = subprocess.run([sys.executable, "-m", "mutmut", "results", "--all", "true"], cwd=folder, env=env,
+                             capture_output=True, text=True).stdout
+    mutants: dict[str, str] = {}
+    for line in listing.splitlines():
+        name, _, status = line.strip().rpartition(": ")
+        if name and status in STATUSES:
+            mutants[name] = status
+    diffs = {}
+    for name, status in mutants.items():
+        if status != "killed":
+            shown = subprocess.run([sys.executable, "-m", "mutmut", "show", name], cwd=folder, env=env,
+                                   capture_output=True, text=True).stdout
+            diffs[name] = [line for line in shown.splitlines()
+                           if line[:1] in "-+" and not line.startswith(("---", "+++"))]
+    return {"module": target.key, "tests": list(target.tests), "seconds": round(time.monotonic() - started),
+            "complete": complete, "mutants": mutants, "diffs": diffs}
+
+
+def write_report(results: dict) -> None:
+    lines = ["# Mutation testing", "",
+             "Generated by `make mutation` (`drivetrain_lab.mutation`, mutmut "
+             f"{_mutmut_version()}): each module of the pure cores mutated on its own, against the fast tests "
+             "listed for it. A mutant is *killed* when a test fails on it; the score is killed / all mutants "
+             "(survivors and mutants no test reaches count against it). Each survivor is listed with its change "
+             "and why no test can tell it from the original.", "",
+             "| module | mutants | killed | survived | no tests | other | score | tests | time |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for key in [t.key for t in TARGETS if t.key in results]:
+        r = results[key]
+        statuses = list(r["mutants"].values())
+        total = len(statuses)
+        killed, survived, untested = (statuses.count(s) for s in ("killed", "survived", "no tests"))
+        score = f"{killed / total:.1%}" if total else "-"
+        tests = ", ".join(f"`{t.replace('tests/', '')}`" for t in r["tests"])
+        lines.append(f"| `{key}` | {total} | {killed} | {survived} | {untested} | {total - killed - survived - untested}"
+                     f" | {score}{'' if r['complete'] else ' (budget reached)'} | {tests} | {r['seconds']} s |")
+    lines += ["", "Not mutated: the numba kernels (`inverter`, `induction_motor`, `gear_dynamics`) and the modules "
+              "that only drive them (`drivetrain`, `cosimulation`, `jit`). mutmut turns every function into a "
+              "Python trampoline, which numba cannot compile; with the jit disabled the tests that run the kernels "
+              "take hours. They are checked against independent numbers instead: the equivalent circuit "
+              "(rated speed within 0.2 %), the V/f law, the inverter lines, the step-halving test, the "
+              "coupled reference, the solve_ivp oracle on the kernels' own Python (`bench/dynamics.py`) and the "
+              "committed bags, which the physics must reproduce sample for sample.", ""]
+    for key in [t.key for t in TARGETS if t.key in results]:
+        r = results[key]
+        survivors = [n for n, s in r["mutants"].items() if s != "killed"]
+        if not survivors:
+            continue
+        lines += [f"## `{key}`: {len(survivors)} not killed", ""]
+        for name in survivors:
+            short = short_name(name)
+            reason = EXPLANATIONS.get(key.rsplit(".", 1)[1], {}).get(short)
+            change = " / ".join(line.strip() for line in r["diffs"].get(name, []))
+            lines.append(f"- `{short}` ({r['mutants'][name]}): `{change}` — {reason or 'not yet killed'}")
+        lines.append("")
+    REPORT.write_text("\n".join(lines) + "\n")
+
+
+def short_name(mutant: str) -> str:
+    """``x.Class.method#3`` for mutmut's ``package.module.xǁClassǁmethod__mutmut_3``."""
+    return mutant.rsplit(".", 1)[1].replace("ǁ", ".").replace("__mutmut_", "#")
+
+
+def _mutmut_version() -> str:
+    from importlib.metadata import version
+
+    return version("mutmut")
+
+
+# Why a surviving mutant cannot be told from the original, per module and mutant (short names).
+FLOAT_INPUT = "equivalent: the input is a float array already, and numpy makes the same array without the dtype"
+BOUNDARY = ("equivalent: the two differ only where two continuous quantities are exactly equal, which no "
+            "input of the model reaches")
+NOT_YET = "not yet killed: no test tells it from the original"
+
+
+def _same(reason: str, *names: str) -> dict[str, str]:
+    return {name: reason for name in names}
+
+
+EXPLANATIONS: dict[str, dict[str, str]] = {
+    "geometry": {
+        **_same(FLOAT_INPUT, "x.MeshGeometry.contact_position#9", "x.MeshGeometry.contact_position#11"),
+        **_same(BOUNDARY, "x.MeshGeometry.contact_position#24"),
+        "x.ToothProfile.__init__#14": "equivalent: the root circle equals the base circle only for a non-integer "
+                                      "tooth count (about 41.9 at 20 deg)",
+        **_same("equivalent: the straight segment's start point (x = 0, R_b sin alpha_2) has the half thickness the "
+                "involute starts with, and interpolation holds the end value outside the table, so prepending it "
+                "or not changes no section", "x.ToothProfile.__init__#38", "x.ToothProfile.__init__#39"),
+    },
+    "faults": {
+        **_same(BOUNDARY, "x__interior_fatigue_cases#4", "x__interior_fatigue_cases#5", "x__interior_fatigue_cases#6",
+                "x__interior_fatigue_cases#19", "x__interior_fatigue_cases#22", "x_flank_fracture_points#77",
+                "x__solve_crossing#5", "x__solve_crossing#20"),
+        "x__root_fracture_cases#26": "equivalent: at f = 0.5 both branches give the same crack tip (y = 0, "
+                                     "x = h0 cot gamma)",
+        "x__solve_crossing#13": "equivalent: 60 bisections of an 18 mm bracket already resolve below the float "
+                                "spacing of the result",
+        **_same("equivalent: a quotient has the sign of the product", "x__solve_crossing#4", "x__solve_crossing#18"),
+    },
+    "mesh_stiffness": {
+        **_same(FLOAT_INPUT, "x.PairStiffnessModel.stiffness#4", "x.PairStiffnessModel.stiffness#6",
+                "x.ToothModel.compliance#3", "x.ToothModel.compliance#5"),
+        **_same(BOUNDARY, "x_body_coefficients#7", "x_body_coefficients#8", "x_body_coefficients#11",
+                "x_body_coefficients#12", "x.ToothModel.compliance#27"),
+        **_same("equivalent: the warning's stack level only changes which caller line it names",
+                "x_body_coefficients#19", "x_body_coefficients#20"),
+        "x_iso6336_single_stiffness#16": "equivalent: a relative change of 1e-9 in a sanity anchor",
+        "x__cumsum0#2": "equivalent: only the value at x = 0 changes, and every contact lies far above the first "
+                        "section edge",
+        **_same("equivalent: the default and a falsy value give the same branch", "x_mesh_stiffness#37",
+                "x_mesh_stiffness#46", "x.PairStiffnessModel.stiffness#20"),
+        "x_mesh_stiffness#61": "equivalent: a pair that touches carries at least 1e8 N/m, never between 0 and 1",
+        "x.PairStiffnessModel.__init__#14": "equivalent: a tooth model built for the healthy fault is the healthy "
+                                            "tooth model",
+        **_same("equivalent: the section edges always include 0 and the tip from the uniform grid",
+                "x.ToothModel.__init__#11", "x.ToothModel.__init__#19", "x.ToothModel.__init__#20"),
+        **_same("equivalent: section midpoints never fall on a rule's edge, every edge being a section edge",
+                "x.ToothModel.__init__#56", "x.ToothModel.__init__#57"),
+        **_same("equivalent: the case index is already within [0, cases - 1] (contacts lie at d >= 0 and "
+                "searchsorted returns at most the number of cases)", "x.ToothModel.compliance#16",
+                "x.ToothModel.compliance#17", "x.ToothModel.compliance#32"),
+        **_same("equivalent: a float mask of ones and zeros selects as the boolean one does",
+                "x.ToothModel.compliance#40", "x.ToothModel.compliance#42", "x.ToothModel.compliance#50"),
+    },
+    "accelerometer": {
+        "x_allowed_output_rates#11": "equivalent: for positive rates int(a / b) equals int(a // b)",
+        "x.Accelerometer.__init__#67": "equivalent: the linear-phase taps are symmetric, reversed or not",
+        "x.Accelerometer.__init__#9": BOUNDARY,
+    },
+    "exchange": {
+        "x.GearExchange.__init__#4": "equivalent: GearPair itself takes the rated load when given None",
+        "x.GearExchange.on_torque#36": "equivalent: the branch is reached only when the first step differs from "
+                                       "the expected one",
+    },
+    "classifier": {
+        **_same("equivalent: numpy takes a falsy rowvar as False", "x_fit#27", "x_fit#71"),
+        "x_fit#47": "equivalent: upper-case einsum subscripts name the same contraction",
+        "x.FaultClassifier.__init__#68": "equivalent: float('INF') is infinity",
+        **_same(BOUNDARY, "x.FaultClassifier.classify#5", "x.FaultClassifier.classify#66",
+                "x.FaultClassifier.classify#115"),
+        "x.FaultClassifier.classify#25": "equivalent: 1 - distance / (2 threshold) never exceeds 1",
+        "x.FaultClassifier.classify#75": "equivalent: the slice keeps the first two of at most two types with "
+                                         "posterior in the tests; three types are named only when all three are "
+                                         "close, which the summary does not print beyond two",
+        "x.FaultClassifier.classify#104": NOT_YET + " (the stage shares p / p_type and p * p_type agree where "
+                                                    "the type is certain, p_type = 1, as in every test)",
+        "x.FaultClassifier.classify#119": "equivalent: the summary names two stages; three are listed only for "
+                                          "a type with three stages close together, which no fitted model here has",
+    },
+    "monitor": {
+        **_same(BOUNDARY, "x.SpeedHistory.add#11", "x.SpeedHistory.shaft_frequency#16", "x.WindowMonitor._analyse#18",
+                "x.WindowMonitor._analyse#30", "x.WindowMonitor._analyse#31"),
+        "x.WindowMonitor._analyse#53": "equivalent: float('NAN') is NaN",
+        "x.WindowMonitor._analyse#65": "equivalent: learning stops once the baseline exists, right after the "
+                                       "window that completes it",
+        **_same("equivalent: the start index is set from the first block whenever the buffer is empty",
+                "x.WindowMonitor._reset#5", "x.WindowMonitor._reset#6"),
+        "x.WindowMonitor.add#14": "equivalent: the next line sets the rate from the block when it is None",
+        "x.WindowMonitor.add#25": "equivalent: lost is never 0 here (the branch needs a different first index)",
+        "x.WindowMonitor.add#53": "equivalent: the step is at least 10 % of a window (overlap <= 0.9), thousands of "
+                                  "samples",
+    },
+    "analysis": {
+        **_same(FLOAT_INPUT, "x_analyse_window#3", "x_analyse_window#5"),
+        **_same(BOUNDARY, "x__local_floor#5", "x__local_floor#21", "x_analyse_window#122", "x_analyse_window#153",
+                "x_analyse_window#83", "x_analyse_window#257"),
+        "x_analyse_window#107": "equivalent: order 0 compares the mesh line with itself, always above the floor",
+        **_same("equivalent: float('NAN') is NaN", "x_analyse_window#188", "x_analyse_window#252"),
+        "x_analyse_window#247": BOUNDARY,
+        "x_analyse_window#264": "equivalent: scipy takes a falsy fisher as False (the Pearson kurtosis)",
+        "x_analyse_window#255": "equivalent: the orders run over both signs, so f_m - k f_r and f_m + k f_r are the "
+                                "same set of lines",
+        "x_tsa_signals#16": "equivalent: m - s and m + s over s = -1, 1 are the same two sidebands",
+        "x__remove_orders#7": "equivalent: the removed orders lie below half the TSA length by construction",
+        "x_integrate#5": "equivalent: the mean sits in bin 0, which the highpass removes anyway",
+        **_same(NOT_YET + " (the extent's floor: the band, the lobe exclusion or the margin moved by a fraction of "
+                "a dB or a bin, which the synthetic floors do not resolve)",
+                "x__local_floor#7", "x__local_floor#8", "x__local_floor#12", "x__local_floor#13", "x__local_floor#14",
+                "x__local_floor#16", "x__local_floor#17", "x__local_floor#22", "x__local_floor#23",
+                "x_analyse_window#100", "x_analyse_window#102"),
+        **_same(NOT_YET + " (a window of exactly 16 samples then fails in the TSA instead, with another message)",
+                "x_analyse_window#10", "x_analyse_window#11"),
+        **_same(NOT_YET + " (the inverter lines searched 9 bins wide instead of 8 are the same lines)",
+                "x_analyse_window#137", "x_analyse_window#146"),
+        "x_analyse_window#36": NOT_YET + " (a given shaft frequency between 0 and 1 Hz cannot fill a TSA anyway)",
+        "x_analyse_window#47": NOT_YET + " (the estimate is as good from the flat-top spectrum on clean lines)",
+        **_same(NOT_YET + " (the synthetic TSA's impact is clean and its healthy pattern exact: searching the "
+                "impact's start a sample further or with another threshold, or averaging other clear pitches, "
+                "lands on the same deficit)", *[f"x_entry_transient_deficit#{n}" for n in
+                                                 (11, 26, 34, 35, 36, 38, 42, 43, 44, 45, 48, 54, 56, 85, 89, 91)]),
+        **_same(NOT_YET + " (the candidate range's top, the centroid window, its weights and which harmonic it "
+                "refines on all give the same frequency within 0.1 % on clean test lines)",
+                *[f"x_estimate_shaft_frequency#{n}" for n in
+                  (5, 17, 18, 19, 22, 25, 26, 46, 48, 49, 50, 51, 55, 56, 57, 58, 59, 63, 76, 77, 79, 81, 82)]),
+        **_same(NOT_YET + " (the grid's placement and size change which cells a trajectory crosses only by a cell "
+                "at its edges, which the ratio tests do not resolve)",
+                *[f"x_phase_area#{n}" for n in (5, 9, 19, 20, 21, 25, 32, 35, 36, 37, 42, 44, 46, 47)]),
+        **_same(NOT_YET + " (the baseline learned with the estimated shaft frequency or default settings equals "
+                "the one the tests expect)", "x_learn_baseline#13", "x_learn_baseline#18"),
+    },
+    "spectrum": {
+        **_same(FLOAT_INPUT, "x_amplitude_spectrum#5", "x_amplitude_spectrum#7"),
+        **_same("equivalent: bin 0 holds the removed mean, about zero, so leaving it out of a search at the "
+                "lowest bins finds the same maximum", "x.AmplitudeSpectrum.line#12",
+                "x.AmplitudeSpectrum.peak_frequency#12"),
+    },
+}
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("modules", nargs="*", help="keys such as fault_detector_node.spectrum (default: all)")
+    parser.add_argument("--budget", type=float, default=900.0, help="seconds per module at most")
+    parser.add_argument("--report-only", action="store_true", help="write docs/mutation.md from docs/mutation.json")
+    args = parser.parse_args(argv)
+    results = json.loads(RESULTS.read_text()) if RESULTS.exists() else {}
+    for target in [t for t in TARGETS if not args.modules or t.key in args.modules] if not args.report_only else []:
+        result = run(target, args.budget)
+        results[target.key] = result
+        counts = {s: list(result["mutants"].values()).count(s) for s in ("killed", "survived")}
+        print(f"[mutation] {target.key}: {len(result['mutants'])} mutants, {counts} in {result['seconds']} s"
+              f"{'' if result['complete'] else ' (budget reached)'}", flush=True)
+        RESULTS.write_text(json.dumps(results, indent=1, sort_keys=True) + "\n")
+    write_report(results)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
