@@ -210,14 +210,14 @@ def test_the_tsa_residual_and_difference_signals_remove_the_regular_meshing_orde
 
 # --- analyse_window: its inputs, the shaft frequency it uses, baseline-relative features --------------------
 def test_a_window_that_is_not_a_1_d_finite_array_of_16_samples_is_refused():
-    with pytest.raises(ValueError, match="1-D array of at least 16 samples"):
-        analyse_window(np.zeros((100, 2)), RATE, FR)
-    with pytest.raises(ValueError, match="1-D array of at least 16 samples"):
-        analyse_window(np.zeros(15), RATE, FR)
-    bad = gearbox_like()
-    bad[10] = np.inf
-    with pytest.raises(ValueError, match="non-finite"):
-        analyse_window(bad, RATE, FR)
+    for shape in ((100, 2), (15,)):
+        with pytest.raises(ValueError, match="^a window is a 1-D array of at least 16 samples$"):
+            analyse_window(np.zeros(shape), RATE, FR)
+    for value in (np.inf, np.nan):
+        bad = gearbox_like()
+        bad[10] = value
+        with pytest.raises(ValueError, match="^the window holds non-finite samples$"):
+            analyse_window(bad, RATE, FR)
 
 
 def test_without_a_usable_speed_the_shaft_frequency_comes_from_the_signal():
@@ -327,15 +327,6 @@ def test_a_baseline_names_its_fields_when_one_is_missing():
                                          "residual_variance, windows; missing windows$"):
         Baseline.from_dict({"displacement_std": 1.0, "velocity_std": 1.0, "phase_area": 1.0,
                             "residual_variance": 1.0})
-
-
-def test_window_refusals_are_one_line_each():
-    with pytest.raises(ValueError, match="^a window is a 1-D array of at least 16 samples$"):
-        analyse_window(np.zeros(15), RATE, FR)
-    bad = gearbox_like()
-    bad[3] = np.nan
-    with pytest.raises(ValueError, match="^the window holds non-finite samples$"):
-        analyse_window(bad, RATE, FR)
 
 
 def test_the_second_mesh_sidebands_are_read_around_2_fm():

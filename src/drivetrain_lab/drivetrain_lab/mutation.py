@@ -61,8 +61,8 @@ TARGETS = [
     Target("fault_detector_node", "monitor.py", DETECTOR_UNIT_TESTS),
     Target("fault_detector_node", "labels.py", DETECTOR_UNIT_TESTS),
 ]
-STATUSES = ("killed", "survived", "no tests", "timeout", "suspicious", "skipped", "segfault", "check was interrupted by user",
-            "not checked")
+STATUSES = ("killed", "survived", "no tests", "timeout", "suspicious", "skipped", "segfault",
+            "check was interrupted by user", "not checked")
 
 
 def stage(target: Target) -> Path:
@@ -128,7 +128,8 @@ def write_report(results: dict) -> None:
         killed, survived, untested = (statuses.count(s) for s in ("killed", "survived", "no tests"))
         score = f"{killed / total:.1%}" if total else "-"
         tests = ", ".join(f"`{t.replace('tests/', '')}`" for t in r["tests"])
-        lines.append(f"| `{key}` | {total} | {killed} | {survived} | {untested} | {total - killed - survived - untested}"
+        other = total - killed - survived - untested
+        lines.append(f"| `{key}` | {total} | {killed} | {survived} | {untested} | {other}"
                      f" | {score}{'' if r['complete'] else ' (budget reached)'} | {tests} | {r['seconds']} s |")
     lines += ["", "Not mutated: the numba kernels (`inverter`, `induction_motor`, `gear_dynamics`) and the modules "
               "that only drive them (`drivetrain`, `cosimulation`, `jit`). mutmut turns every function into a "
