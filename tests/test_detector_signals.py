@@ -435,3 +435,11 @@ def test_the_second_mesh_line_is_read_whenever_it_lies_below_nyquist():
 def test_a_baseline_needs_a_window():
     with pytest.raises(ValueError, match="^a baseline needs at least one healthy window$"):
         learn_baseline([], RATE, [])
+
+
+def test_the_phase_grid_spans_80_standard_deviations_and_clips_beyond():
+    xs = np.array([-1000.0, -79.99, -79.7, 79.7, 79.99, 1000.0])  # cells 0, 0, 1, 638, 639, 639 of 640
+    assert phase_area(xs, np.zeros_like(xs), 1.0, 1.0, 0.25) == pytest.approx(4 * 0.0625)
+    assert phase_area(np.zeros_like(xs), xs, 1.0, 1.0, 0.25) == pytest.approx(4 * 0.0625)
+    line = np.linspace(-1.0, 1.0, 2001)
+    assert phase_area(np.zeros_like(line), line, 1.0, 1.0, 0.25) == pytest.approx(9 * 0.0625)  # velocity alone

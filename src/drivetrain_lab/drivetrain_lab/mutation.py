@@ -6,10 +6,11 @@ live at ``src/<package>/<package>``. Each module is therefore run in a staging f
 pytest.ini and a ``setup.cfg`` that tells mutmut which one file to mutate and which fast tests cover it.
 mutmut puts the mutated copy first on sys.path, so the tests import it instead of the installed package.
 
-The numba kernels (inverter, induction motor, gear dynamics) are not mutated here: mutmut rewrites every
-function into a Python trampoline, which numba cannot compile, and with the jit disabled the tests that drive
-the kernels run for hours. They are tested through closed forms and the pure-Python oracle the benchmark
-checks them against (bench/dynamics.py: solve_ivp on the kernels' own ``py_func``).
+The numba kernels (inverter, induction motor, gear dynamics) are mutated as plain Python: mutmut rewrites every
+function into a Python trampoline, which numba cannot compile, so those modules run with NUMBA_DISABLE_JIT
+against tests/test_kernels.py, whose calls are small enough for plain Python. The modules that only drive the
+kernels over whole runs (drivetrain, cosimulation) are not mutated: their tests simulate seconds, hours in
+plain Python.
 
 Usage: make mutation, or python -m drivetrain_lab.mutation [--budget 900] [module ...]
 """
@@ -36,6 +37,7 @@ class Target:
     package: str
     module: str  # file name in the package
     tests: tuple[str, ...]  # pytest selections (paths relative to the repository, ::names allowed)
+    plain_python: bool = False  # run the numba kernels as plain Python (NUMBA_DISABLE_JIT), so mutmut can mutate them
 
     @property
     def key(self) -> str:
@@ -54,6 +56,9 @@ TARGETS = [
     Target("drivetrain_model", "parameters.py", ("tests/test_model_parameters.py",)),
     Target("drivetrain_model", "accelerometer.py", ("tests/test_accelerometer.py",)),
     Target("drivetrain_model", "exchange.py", ("tests/test_exchange.py",)),
+    Target("drivetrain_model", "inverter.py", ("tests/test_kernels.py",), plain_python=True),
+    Target("drivetrain_model", "induction_motor.py", ("tests/test_kernels.py",), plain_python=True),
+    Target("drivetrain_model", "gear_dynamics.py", ("tests/test_kernels.py",), plain_python=True),
     Target("fault_detector_node", "spectrum.py", SIGNAL_TESTS),
     Target("fault_detector_node", "analysis.py",
            SIGNAL_TESTS + ("tests/test_detector.py::test_entry_transient_deficit_of_a_synthetic_tsa",)),
@@ -71,6 +76,11 @@ def stage(target: Target) -> Path:
         shutil.rmtree(folder)
     shutil.copytree(REPO / "src" / target.package / target.package, folder / "src" / target.package,
                     ignore=shutil.ignore_patterns("__pycache__"))
+    if target.plain_python:
+        # mutmut leaves decorated functions alone; with the jit disabled the decorator is the identity anyway
+        module = folder / "src" / target.package / target.module
+        module.write_text("".join(line for line in module.read_text().splitlines(keepends=True)
+                                  if line.strip() != "@kernel"))
     shutil.copytree(REPO / "tests", folder / "tests", ignore=shutil.ignore_patterns("__pycache__"))
     shutil.copy(REPO / "pytest.ini", folder / "pytest.ini")
     selection = "\n    ".join(target.tests)
@@ -87,6 +97,8 @@ pytest_add_cli_args = -p no:cacheprovider -x -q
 def run(target: Target, budget: float) -> dict:
     folder = stage(target)
     env = dict(os.environ, NUMBA_CACHE_DIR=str(STAGING / "numba_cache"))
+    if target.plain_python:
+        env["NUMBA_DISABLE_JIT"] = "1"
     started = time.monotonic()
     try:
         subprocess.run([sys.executable, "-m", "mutmut", "run", "--max-children", "2"], cwd=folder, env=env,
@@ -131,13 +143,14 @@ def write_report(results: dict) -> None:
         other = total - killed - survived - untested
         lines.append(f"| `{key}` | {total} | {killed} | {survived} | {untested} | {other}"
                      f" | {score}{'' if r['complete'] else ' (budget reached)'} | {tests} | {r['seconds']} s |")
-    lines += ["", "Not mutated: the numba kernels (`inverter`, `induction_motor`, `gear_dynamics`) and the modules "
-              "that only drive them (`drivetrain`, `cosimulation`, `jit`). mutmut turns every function into a "
-              "Python trampoline, which numba cannot compile; with the jit disabled the tests that run the kernels "
-              "take hours. They are checked against independent numbers instead: the equivalent circuit "
-              "(rated speed within 0.2 %), the V/f law, the inverter lines, the step-halving test, the "
-              "coupled reference, the solve_ivp oracle on the kernels' own Python (`bench/dynamics.py`) and the "
-              "committed bags, which the physics must reproduce sample for sample.", ""]
+    lines += ["", "The numba kernels (`inverter`, `induction_motor`, `gear_dynamics`) are mutated as plain Python "
+              "(NUMBA_DISABLE_JIT: mutmut's trampolines cannot be compiled) against `test_kernels.py`, whose "
+              "oracles are the paper's equations written out, RK4 written out and fine sampling of the PWM legs. "
+              "Not mutated: the modules that only drive the kernels over whole runs (`drivetrain`, "
+              "`cosimulation`) and the numba set-up (`jit`); their tests simulate seconds, which takes hours in "
+              "plain Python. They are checked by the equivalent circuit (rated speed within 0.2 %), the step-halving "
+              "test, the coupled reference, the solve_ivp oracle (`bench/dynamics.py`) and the committed bags, "
+              "which the physics must reproduce sample for sample.", ""]
     for key in [t.key for t in TARGETS if t.key in results]:
         r = results[key]
         survivors = [n for n, s in r["mutants"].items() if s != "killed"]
@@ -295,6 +308,35 @@ EXPLANATIONS: dict[str, dict[str, str]] = {
                 *[f"x_phase_area#{n}" for n in (5, 9, 19, 20, 21, 25, 32, 35, 36, 37, 42, 44, 46, 47)]),
         **_same(NOT_YET + " (the baseline learned with the estimated shaft frequency or default settings equals "
                 "the one the tests expect)", "x_learn_baseline#13", "x_learn_baseline#18"),
+    },
+    "inverter": {
+        **_same(BOUNDARY, "x__fraction_positive#2", "x__fraction_positive#4", "x__fraction_positive#18",
+                "x__leg_high_time#13", "x_advance_supply#5"),
+        "x__fraction_positive#5": NOT_YET + " (a reference less than 1 V above the carrier at a step's end)",
+        **_same("equivalent: at the setpoint the min (or max) leaves the frequency where it is",
+                "x_advance_supply#10", "x_advance_supply#17"),
+        **_same("equivalent: the values are floats already", "x_inverter_array#2", "x_inverter_array#4"),
+        **_same("equivalent: the PWM flag is read as > 0.5 and is 0 or 1", "x_inverter_array#7",
+                "x_step_voltage#49"),
+        **_same("equivalent: the Clarke transform rejects the common mode (its alpha and beta rows sum to 0), "
+                "so whatever is subtracted from all three legs alike leaves alpha and beta unchanged",
+                "x_step_voltage#106", "x_step_voltage#107", "x_step_voltage#108", "x_step_voltage#109"),
+    },
+    "induction_motor": {
+        **_same("equivalent: the values are floats already (the pole-pair count becomes 2.0 either way)",
+                "x_motor_array#2", "x_motor_array#4"),
+        **_same("equivalent: eq. (26)'s torque depends on the fluxes only, not on the voltage or the speed",
+                "x_motor_torque#17", "x_motor_torque#18", "x_motor_torque#19"),
+        **_same("equivalent: the first measured block sets the filtered load before it is read",
+                "x.MotorModel.__post_init__#24", "x.MotorModel.__post_init__#25"),
+        "x.MotorModel.advance#24": "equivalent: n dt / 50 ms stays below 1 for blocks up to the 50 ms the motor "
+                                   "node allows",
+    },
+    "gear_dynamics": {
+        **_same("equivalent: the values are floats already", "x_gear_parameter_array#3", "x_gear_parameter_array#5"),
+        "x_gear_derivatives#33": "equivalent: a pair that can carry has a stiffness of at least 1e8 N/m",
+        "x_drivetrain_block#15": "equivalent: the kernel uses the first two auxiliary outputs only",
+        **_same(BOUNDARY, "x_drivetrain_block#170", "x_drivetrain_block#182"),
     },
     "spectrum": {
         **_same(FLOAT_INPUT, "x_amplitude_spectrum#5", "x_amplitude_spectrum#7"),
