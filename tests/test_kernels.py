@@ -481,7 +481,8 @@ def test_the_pwm_step_voltages_over_a_carrier_period_with_all_its_switchings():
         assert alpha == pytest.approx(ref_alpha, abs=0.6) and beta == pytest.approx(ref_beta, abs=0.6), step
 
 
-def test_a_coupled_block_is_rk4_on_motor_and_gears_together_with_the_inverter_stepping():
+@pytest.mark.parametrize("first", [3, 10, 17])  # carrier near its peak, crossing zero, near its trough
+def test_a_coupled_block_is_rk4_on_motor_and_gears_together_with_the_inverter_stepping(first):
     from drivetrain_model.gear_dynamics import drivetrain_derivatives
 
     table = np.full(16, 3e8)
@@ -489,7 +490,7 @@ def test_a_coupled_block_is_rk4_on_motor_and_gears_together_with_the_inverter_st
     y[:4] = [0.9, 0.1, 0.85, 0.05]
     supply = np.array([0.3, 55.0, 60.0])  # angle, frequency ramping toward 60 Hz
     load = np.array([100.0, 100.0])
-    first, n, dt = 3, 4, 1e-5
+    n, dt = 4, 1e-5
     out = np.zeros((n, 7))
     reference, angle, frequency = y.copy(), 0.3, 55.0
     drivetrain_block(COUPLED, motor(), pwm(), gears(), table, y, supply, load, first, n, dt, np.zeros(n), out)
