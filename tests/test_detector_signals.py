@@ -443,3 +443,52 @@ def test_the_phase_grid_spans_80_standard_deviations_and_clips_beyond():
     assert phase_area(np.zeros_like(xs), xs, 1.0, 1.0, 0.25) == pytest.approx(4 * 0.0625)
     line = np.linspace(-1.0, 1.0, 2001)
     assert phase_area(np.zeros_like(line), line, 1.0, 1.0, 0.25) == pytest.approx(9 * 0.0625)  # velocity alone
+
+
+@pytest.mark.parametrize("delay, rise_start", [(0, 12.0), (3, 12.0), (9, 12.0), (11, 12.0), (5, 40.0)])
+def test_the_entry_deficit_window_sits_1_1_to_0_45_pitches_before_the_impact_s_start(delay, rise_start):
+    """A slowly decaying tooth transient, missing over the first 16 samples of the pitch before the impact: the
+    deficit is the missing share of the pattern's energy in the window, so it moves with the window's place."""
+    from fault_detector_node.analysis import entry_transient_deficit
+
+    teeth, per_tooth = 21, 48
+    t = np.arange(per_tooth)
+    transient = np.sin(2 * np.pi * 3 * t / per_tooth) * np.exp(-t / 40.0)
+    pattern = np.tile(transient, teeth)
+    tsa = pattern.copy()
+    missing = np.arange(9 * per_tooth, 9 * per_tooth + 16)
+    tsa[missing] = 0.0
+    start = 10 * per_tooth + delay  # the impact: its largest swing a few samples after its start
+    # it starts at 12 and peaks 3 samples later, or starts at its peak (40)
+    rise = np.concatenate([np.linspace(rise_start, 40.0, 4), 40.0 * np.exp(-np.arange(8) / 3.0)])
+    if rise_start == 40.0:
+        rise = 40.0 * np.exp(-np.arange(12) / 3.0)
+    tsa[start:start + 12] += rise * np.sign(np.sin(np.arange(1, 13)))
+    window = start + np.arange(int(round(-1.1 * per_tooth)), int(round(-0.45 * per_tooth)))
+    lost = np.intersect1d(window, missing)
+    expected = float(pattern[lost] @ pattern[lost] / (pattern[window] @ pattern[window]))
+    assert 0.1 < expected < 0.9
+    assert entry_transient_deficit(tsa, teeth, AnalysisSettings().entry_window) == pytest.approx(expected, rel=1e-9)
+
+
+@pytest.mark.parametrize("levels", [(5.0, 1.0, 0.3), (0.5, 4.0, 1.0), (0.4, 0.7, 3.0)])
+def test_the_shaft_frequency_estimate_is_the_amplitude_squared_centroid_around_the_strongest_harmonic(levels):
+    """After the coarse search, the estimate is the centroid (weights amplitude^2, +-3 bins) of the strongest of
+    the first three mesh harmonics, divided by its order times the tooth count."""
+    best = 1 + int(np.argmax(levels))
+    fr = (round(best * Z * FR) + 0.1) / (best * Z)  # the strongest harmonic 0.1 bin off a bin: no rounding doubt
+    signal = sum(tone(h * Z * fr, a, 0.4 * h) for h, a in zip((1, 2, 3), levels))
+    spectrum = amplitude_spectrum(signal, RATE, "hann")
+    centre = int(round(best * Z * fr / spectrum.resolution))
+    near = slice(centre - 3, centre + 4)
+    weights = spectrum.amplitudes[near] ** 2
+    expected = float(np.dot(spectrum.frequencies[near], weights) / weights.sum() / (best * Z))
+    assert estimate_shaft_frequency(spectrum, AnalysisSettings()) == pytest.approx(expected, rel=1e-12)
+
+
+def test_without_a_tooth_pattern_there_is_no_entry_deficit():
+    from fault_detector_node.analysis import entry_transient_deficit
+
+    flat = np.zeros(21 * 48)
+    flat[480:484] = [40.0, 20.0, 10.0, 5.0]  # an impact, and nothing regular at all
+    assert entry_transient_deficit(flat, 21, AnalysisSettings().entry_window) == 0.0

@@ -282,6 +282,12 @@ EXPLANATIONS: dict[str, dict[str, str]] = {
         "x_analyse_window#255": "equivalent: the orders run over both signs, so f_m - k f_r and f_m + k f_r are the "
                                 "same set of lines",
         "x_tsa_signals#16": "equivalent: m - s and m + s over s = -1, 1 are the same two sidebands",
+        **_same("equivalent: minlength only pads the count with zeros, which are unoccupied cells",
+                "x_phase_area#42", "x_phase_area#46", "x_phase_area#47"),
+        "x_entry_transient_deficit#36": "equivalent: the search takes the earliest sample over the threshold, and "
+                                        "one more sample after the peak comes last",
+        "x_entry_transient_deficit#43": BOUNDARY,
+        "x_estimate_shaft_frequency#77": "equivalent: a mesh harmonic's bin is far above bin 3",
         "x__remove_orders#7": "equivalent: the removed orders lie below half the TSA length by construction",
         "x_integrate#5": "equivalent: the mean sits in bin 0, which the highpass removes anyway",
         **_same(NOT_YET + " (the extent's floor: the band, the lobe exclusion or the margin moved by a fraction of "
@@ -298,14 +304,14 @@ EXPLANATIONS: dict[str, dict[str, str]] = {
         **_same(NOT_YET + " (the synthetic TSA's impact is clean and its healthy pattern exact: searching the "
                 "impact's start a sample further or with another threshold, or averaging other clear pitches, "
                 "lands on the same deficit)", *[f"x_entry_transient_deficit#{n}" for n in
-                                                 (11, 26, 34, 35, 36, 38, 42, 43, 44, 45, 48, 54, 56, 85, 89, 91)]),
+                                                 (11, 26, 34, 35, 38, 42, 44, 45, 48, 54, 56, 85, 89, 91)]),
         **_same(NOT_YET + " (the candidate range's top, the centroid window, its weights and which harmonic it "
                 "refines on all give the same frequency within 0.1 % on clean test lines)",
                 *[f"x_estimate_shaft_frequency#{n}" for n in
-                  (5, 17, 18, 19, 22, 25, 26, 46, 48, 49, 50, 51, 55, 56, 57, 58, 59, 63, 76, 77, 79, 81, 82)]),
+                  (5, 17, 18, 19, 22, 25, 26, 46, 48, 49, 50, 51, 55, 56, 57, 58, 59, 63, 76, 79, 81, 82)]),
         **_same(NOT_YET + " (the grid's placement and size change which cells a trajectory crosses only by a cell "
                 "at its edges, which the ratio tests do not resolve)",
-                *[f"x_phase_area#{n}" for n in (5, 9, 19, 20, 21, 25, 32, 35, 36, 37, 42, 44, 46, 47)]),
+                *[f"x_phase_area#{n}" for n in (5, 9, 19, 20, 21, 25, 32, 35, 36, 37, 44)]),
         **_same(NOT_YET + " (the baseline learned with the estimated shaft frequency or default settings equals "
                 "the one the tests expect)", "x_learn_baseline#13", "x_learn_baseline#18"),
     },
