@@ -492,3 +492,61 @@ def test_without_a_tooth_pattern_there_is_no_entry_deficit():
     flat = np.zeros(21 * 48)
     flat[480:484] = [40.0, 20.0, 10.0, 5.0]  # an impact, and nothing regular at all
     assert entry_transient_deficit(flat, 21, AnalysisSettings().entry_window) == 0.0
+
+
+def test_sixteen_samples_pass_the_shape_check_and_fail_only_for_want_of_revolutions():
+    with pytest.raises(ValueError, match="^the window holds fewer than two shaft revolutions: make it longer$"):
+        analyse_window(np.sin(np.arange(16.0)), RATE, FR)
+
+
+def test_a_slow_given_shaft_frequency_is_used_as_given():
+    rate, slow = 2000.0, 0.8  # [Hz]; a 3 s window holds 2.4 revolutions
+    t = np.arange(int(3 * rate)) / rate
+    features, _ = analyse_window(np.sin(2 * np.pi * 21 * slow * t), rate, slow)
+    assert features.shaft_frequency_source == "speed" and features.shaft_frequency == slow
+
+
+def test_the_signal_s_own_estimate_is_the_hann_spectrum_one():
+    signal = gearbox_like()
+    features, _ = analyse_window(signal, RATE, None)
+    hann = estimate_shaft_frequency(amplitude_spectrum(signal, RATE, "hann"), AnalysisSettings())
+    assert features.shaft_frequency == hann
+
+
+def test_a_baseline_uses_the_shaft_frequency_and_the_settings_it_is_given():
+    settings = AnalysisSettings(tsa_points=1050)
+    window = gearbox_like() + tone(5 * FR, 0.4)
+    given = 1.003 * FR  # a little off: the baseline must take it, not estimate its own
+    baseline = learn_baseline([window], RATE, [given], settings)
+    _, signals = analyse_window(window, RATE, given, settings)
+    _, residual = tsa_signals(signals["tsa"], Z)
+    assert signals["tsa"].shape == (1050,)
+    assert baseline.residual_variance == pytest.approx(float(np.var(residual)), rel=1e-12)
+
+
+def test_the_local_floor_is_the_median_between_the_sideband_lines_out_to_7_orders():
+    """mesh_above_floor_db with the floor worked out here: the median amplitude within +-(6 + 1) f_r of f_m,
+    leaving out every bin within 5 bins of a line f_m + k f_r."""
+    noise = np.random.default_rng(12).normal(0.0, 0.2, T.shape)
+    signal = tone(FM, 10.0) + sidebands(range(1, 4), 1.0) + noise
+    features, signals = analyse_window(signal, RATE, FR)
+    spectrum = signals["spectrum"]
+    f = spectrum.frequencies
+    in_band = np.abs(f - FM) <= 7 * FR
+    off_lines = np.abs((f - FM) / FR - np.round((f - FM) / FR)) * FR > 5 * spectrum.resolution
+    floor = float(np.median(spectrum.amplitudes[in_band & off_lines]))
+    assert features.mesh_above_floor_db == pytest.approx(20 * np.log10(spectrum.line(FM) / floor), rel=1e-12)
+
+
+@pytest.mark.parametrize("rate, seconds, fr", [(3000.0, 1.0, 20.2), (RATE, 0.5, FR)])
+def test_the_shaft_frequency_estimate_at_a_low_sample_rate_and_in_a_short_window(rate, seconds, fr):
+    """The coarse search reaches up to Nyquist / 3 z (23.8 Hz at 3 kHz); the centroid works in bins of any width."""
+    t = np.arange(int(rate * seconds)) / rate
+    fr = (round(Z * fr * seconds) + 0.1) / (Z * seconds)  # the mesh line 0.1 bin off a bin
+    signal = 3.0 * np.sin(2 * np.pi * Z * fr * t) + np.sin(2 * np.pi * 2 * Z * fr * t + 0.3)
+    spectrum = amplitude_spectrum(signal, rate, "hann")
+    centre = int(round(Z * fr / spectrum.resolution))
+    near = slice(centre - 3, centre + 4)
+    weights = spectrum.amplitudes[near] ** 2
+    expected = float(np.dot(spectrum.frequencies[near], weights) / weights.sum() / Z)
+    assert estimate_shaft_frequency(spectrum, AnalysisSettings()) == pytest.approx(expected, rel=1e-12)
