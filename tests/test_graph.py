@@ -127,7 +127,7 @@ def offline_equivalent(collector, sensor=SensorParameters()) -> tuple[np.ndarray
     with collector.lock:
         graph = stream(list(collector.accel))
         schedule = sorted((f.first_sample_index, Fault(f.fault_type, f.stage)) for f in collector.fault_states)
-    run = RecordedRun(0, graph, RATE, schedule)
+    run = RecordedRun(0, graph, RATE, topics.ACCELERATION_CHANNELS, schedule)
     return graph, resimulate(run, sensor)
 
 

@@ -38,6 +38,15 @@ def gears():
     return gear_parameter_array(CONFIG.dynamics, CONFIG.motor, CONFIG.pair)
 
 
+def rk4(f, x: np.ndarray, dt: float) -> np.ndarray:
+    """One classical Runge-Kutta step of dx/dt = f(x), written out: the oracle the kernels must agree with."""
+    k1 = f(x)
+    k2 = f(x + 0.5 * dt * k1)
+    k3 = f(x + 0.5 * dt * k2)
+    k4 = f(x + dt * k3)
+    return x + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+
+
 # --- inverter -------------------------------------------------------------------------------------------
 def test_the_v_f_law_with_boost_by_hand():
     # U = 20 + 440 f / 60 V line RMS, as a phase peak U sqrt(2/3)
@@ -156,12 +165,8 @@ def test_a_motor_block_integrates_its_fluxes_with_rk4_at_a_held_speed():
     for step in range(3):  # RK4 written out on eq. (24), the step's voltage held
         u = step_voltage(sine(), step * 1e-5, 1e-5, theta, 60.0)
         f = lambda x: np.array(motor_derivatives(motor(), *x, *u, 150.0)[:4])  # noqa: E731
-        k1 = f(reference)
-        k2 = f(reference + 0.5e-5 * k1)
-        k3 = f(reference + 0.5e-5 * k2)
-        k4 = f(reference + 1e-5 * k3)
         start = motor_derivatives(motor(), *reference, 0.0, 0.0, 0.0)[4]
-        reference = reference + 1e-5 / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+        reference = rk4(f, reference, 1e-5)
         end = motor_derivatives(motor(), *reference, 0.0, 0.0, 0.0)[4]
         assert torque[step] == pytest.approx(0.5 * (start + end), rel=1e-9)
         theta += 2 * math.pi * 60.0 * 1e-5
@@ -295,11 +300,7 @@ def test_a_gear_only_block_is_rk4_on_the_given_torque_with_the_load_ramping():
             dy, aux = np.zeros(STATE_SIZE), np.zeros(2)
             gear_derivatives(gears(), table, x, torque, level, dy, aux)
             return dy
-        k1 = f(reference)
-        k2 = f(reference + 0.5 * dt * k1)
-        k3 = f(reference + 0.5 * dt * k2)
-        k4 = f(reference + dt * k3)
-        reference = reference + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+        reference = rk4(f, reference, dt)
         level = min(50.0, level + CONFIG.dynamics.load_ramp * dt)
         end, aux = np.zeros(STATE_SIZE), np.zeros(2)
         gear_derivatives(gears(), table, reference, 42.0, level, end, aux)
@@ -434,11 +435,8 @@ def test_each_step_s_end_derivative_takes_the_next_step_s_torque():
             dy, aux = np.zeros(STATE_SIZE), np.zeros(2)
             gear_derivatives(gears(), table, x, tq, 0.0, dy, aux)
             return dy
-        k1 = f(reference, torque)  # the kernel's first stage: the previous step's end, with this torque
-        k2 = f(reference + 0.5 * dt * k1, torque)
-        k3 = f(reference + 0.5 * dt * k2, torque)
-        k4 = f(reference + dt * k3, torque)
-        reference = reference + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+        # the kernel's first stage is the previous step's end derivative, taken with this step's torque
+        reference = rk4(lambda x: f(x, torque), reference, dt)
         end = f(reference, torques[min(step + 1, 2)])
         for column, index in ((0, VX1), (1, VY1), (2, VX2), (3, VY2)):
             assert out[step, column] == pytest.approx(end[index], rel=1e-9), (step, column)
@@ -502,11 +500,7 @@ def test_a_coupled_block_is_rk4_on_motor_and_gears_together_with_the_inverter_st
             drivetrain_derivatives(COUPLED, motor(), gears(), table, x, *u, 0.0, 100.0, dy, aux)
             return dy
 
-        k1 = f(reference)
-        k2 = f(reference + 0.5 * dt * k1)
-        k3 = f(reference + 0.5 * dt * k2)
-        k4 = f(reference + dt * k3)
-        reference = reference + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+        reference = rk4(f, reference, dt)
         angle, frequency = advance_supply(pwm(), dt, angle, frequency, 60.0)
         assert out[step, OUT_SPEED] == pytest.approx(reference[W1], rel=1e-12)
         torque = motor_derivatives(motor(), *reference[:4], 0.0, 0.0, 0.0)[4]

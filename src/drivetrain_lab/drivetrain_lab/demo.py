@@ -18,12 +18,12 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from drivetrain_bags.bag import BagReport, read_messages  # noqa: E402
 from drivetrain_ros import topics  # noqa: E402
 from fault_detector_node.analysis import analyse_window  # noqa: E402
 from fault_detector_node.replay import print_summary, replay  # noqa: E402
 
 from .graph import Collector, fresh_domain, set_parameters, start_node, stop  # noqa: E402
+from .reproduction import read_run  # noqa: E402
 
 OUT = Path(__file__).resolve().parents[3] / "out"  # the repository's, from the source tree
 PHASES = [(7.0, None), (6.0, ("flank_fracture", 2)), (7.0, ("root_fracture", 3))]  # (simulated s, fault)
@@ -81,12 +81,10 @@ def main() -> int:
 
 
 def plot(result):
-    report = BagReport(str(BAG))
-    blocks = [m.message for m in read_messages(BAG, report) if m.topic == topics.absolute(topics.GEAR_ACCELERATION)]
-    rate = int(blocks[0].sample_rate)
-    column = list(blocks[0].channel_names).index(topics.ACCELERATION_CHANNELS[1])
-    y = np.concatenate([np.asarray(b.data).reshape(b.sample_count, -1)[:, column] for b in blocks])
-    first = blocks[0].first_sample_index
+    run = read_run(BAG)
+    rate = int(run.sample_rate)
+    y = run.samples[:, run.channel_names.index(topics.ACCELERATION_CHANNELS[1])]
+    first = run.first_sample
     reports = result.reports
     # one column per fault the bag went through: its last whole second before the next change
     changes = sorted(result.truth) + [(first + y.shape[0], None)]

@@ -239,7 +239,6 @@ EXPLANATIONS: dict[str, dict[str, str]] = {
         "x.Accelerometer.__init__#9": BOUNDARY,
     },
     "exchange": {
-        "x.GearExchange.__init__#4": "equivalent: GearPair itself takes the rated load when given None",
         "x.GearExchange.on_torque#36": "equivalent: the branch is reached only when the first step differs from "
                                        "the expected one",
     },

@@ -28,6 +28,7 @@ class RecordedRun:
     first_sample: int  # accelerometer stream index of samples[0]
     samples: np.ndarray  # (n, 4) [m/s^2], gap-free
     sample_rate: float  # [Hz]
+    channel_names: tuple[str, ...]
     schedule: list[tuple[int, Fault]]  # (first accelerometer sample, fault), in stream order
 
 
@@ -45,7 +46,8 @@ def read_run(path) -> RecordedRun:
         if b.first_sample_index != a.first_sample_index + a.sample_count:
             raise ValueError(f"{path}: the accelerometer stream has a gap at sample {a.first_sample_index}")
     samples = np.concatenate([np.asarray(b.data).reshape(b.sample_count, -1) for b in accel])
-    return RecordedRun(int(accel[0].first_sample_index), samples, float(accel[0].sample_rate), sorted(schedule))
+    return RecordedRun(int(accel[0].first_sample_index), samples, float(accel[0].sample_rate),
+                       tuple(accel[0].channel_names), sorted(schedule))
 
 
 def resimulate(run: RecordedRun, sensor: SensorParameters = SensorParameters()) -> np.ndarray:

@@ -129,7 +129,7 @@ class GearExchange:
                  load_torque: float | None = None, sensor: SensorParameters = SensorParameters()):
         self.config, self.sensor = config, sensor
         self._fault, self._pending = fault, None
-        self._load = config.rated_load_torque if load_torque is None else load_torque
+        self._load = load_torque  # None: GearPair's rated load
         self._noise = sensor.noise_std
         self._restart(0)
 
