@@ -3,7 +3,7 @@ SHELL := /bin/bash
 RUN := tools/in_env.sh
 PYTEST_ARGS ?=
 
-.PHONY: setup test demo bench figures calibrate evaluate evaluate-machines bags fem-report mutation lock clean
+.PHONY: setup test demo bench figures calibrate evaluate evaluate-machines bags fem-report body-fit mutation lock clean
 
 setup:
 	@tools/setup_env.sh
@@ -32,6 +32,9 @@ evaluate-machines: setup
 
 bags: setup
 	@$(RUN) python -m drivetrain_lab.bag_recording
+
+body-fit: setup
+	@$(RUN) python -m drivetrain_lab.body_fit
 
 fem-report: setup
 	@tools/ross_env.sh

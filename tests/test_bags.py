@@ -130,6 +130,32 @@ def run_replay(path) -> tuple[int, str]:
     return run.returncode, run.stdout + run.stderr
 
 
+def rewrite(source: Path, target: Path, compression: str) -> None:
+    """The bag ``source`` written again through the project's writer with ``compression``."""
+    report = BagReport(str(source))
+    writer = BagWriter(target, compression=compression)
+    for message in read_messages(source, report):
+        writer.write(message.topic, message.msgtype, message.log_time_ns,
+                     writer.typestore.serialize_cdr(message.message, message.msgtype))
+    writer.close()
+    assert not report.problems, report.problems
+
+
+def replay_with_zeros_in_the_middle(bag: Path) -> tuple[int, int, str]:
+    """(messages metadata.yaml lists, messages the replay read, its output) after 4 KiB of the bag's .mcap, in
+    the middle, are overwritten with zeros."""
+    mcap = next(bag.glob("*.mcap"))
+    data = bytearray(mcap.read_bytes())
+    middle = len(data) // 2
+    data[middle:middle + 4096] = bytes(4096)
+    mcap.write_bytes(bytes(data))
+    code, out = run_replay(bag)
+    assert "Traceback" not in out, out
+    listed = sum(t["message_count"] for t in yaml.safe_load((bag / "metadata.yaml").read_text())[
+        "rosbag2_bagfile_information"]["topics_with_message_count"])
+    return listed, int(re.search(r"windows from (\d+) messages", out).group(1)), out
+
+
 def test_damaged_bags_give_a_clear_message_and_what_can_be_recovered(tmp_path):
     source = next(b for b in BAGS if b.name == "healthy")
     no_meta = tmp_path / "no_metadata"
@@ -138,22 +164,22 @@ def test_damaged_bags_give_a_clear_message_and_what_can_be_recovered(tmp_path):
     code, out = run_replay(no_meta)
     assert "no metadata.yaml" in out and "healthy" in out and "Traceback" not in out, out
 
-    corrupt = tmp_path / "corrupt_chunk"
-    shutil.copytree(source, corrupt)
-    mcap = next(corrupt.glob("*.mcap"))
-    data = bytearray(mcap.read_bytes())
-    middle = len(data) // 2
-    data[middle:middle + 4096] = bytes(4096)
-    mcap.write_bytes(bytes(data))
-    code, out = run_replay(corrupt)
-    assert "Traceback" not in out, out
-    # 4 KiB of zeros cost the messages they cover, not the chunk (about a third of the bag) they are in
+    # The recorder's default, uncompressed chunks: 4 KiB of zeros cost the messages they cover, not the chunk
+    # (about a third of the bag) they are in
+    uncompressed = tmp_path / "uncompressed"
+    rewrite(source, uncompressed, "none")
+    listed, read, out = replay_with_zeros_in_the_middle(uncompressed)
     assert "damaged bytes in all; the messages around them are read" in out, out
-    listed = sum(t["message_count"] for t in yaml.safe_load((corrupt / "metadata.yaml").read_text())[
-        "rosbag2_bagfile_information"]["topics_with_message_count"])
-    read = int(re.search(r"windows from (\d+) messages", out).group(1))
     assert listed - 10 <= read < listed, out
     assert re.search(r"problem: /gear/acceleration: \d of the \d+ messages metadata.yaml lists are lost", out), out
+    # zstd chunks (the committed bags): the damaged chunk does not decompress and is lost; the others are read
+    compressed = tmp_path / "compressed"
+    rewrite(source, compressed, "zstd")
+    listed, read, out = replay_with_zeros_in_the_middle(compressed)
+    assert "damaged bytes in all; the messages around them are read" in out, out
+    assert listed // 2 <= read <= listed - 100, out  # one of the bag's three chunks
+    assert re.search(r"problem: /gear/acceleration: \d+ of the \d+ messages metadata.yaml lists are lost", out), out
+    assert re.search(r"problem: gap of \d+ samples before sample \d+: the window restarts", out), out
 
     empty = tmp_path / "only_clock"
     writer = BagWriter(empty)

@@ -1,6 +1,8 @@
 """Potential-energy mesh stiffness, healthy and every fault stage, against the paper's words."""
 import dataclasses
+import json
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -8,9 +10,11 @@ import pytest
 from drivetrain_model.faults import (STAGES, Fault, FaultType, FlankFractureGeometry, InteriorFatigueGeometry,
                                   flank_fracture_points)
 from drivetrain_model.geometry import GearPairParameters, GearParameters, MeshGeometry
-from drivetrain_model.mesh_stiffness import PairStiffnessModel, iso6336_single_stiffness, mesh_stiffness
+from drivetrain_model.mesh_stiffness import (FEM_BODY_COEFFICIENTS, SAINSOT_BODY_COEFFICIENTS, PairStiffnessModel,
+                                             ToothModel, iso6336_single_stiffness, mesh_stiffness)
 
 PAIR = GearPairParameters()
+BODY_REPORT = Path(__file__).resolve().parents[1] / "docs" / "body_compliance.json"
 MESH = MeshGeometry(PAIR)
 S = np.linspace(MESH.s_start, MESH.s_end, 6001)  # contact positions along the line of action
 HEALTHY = PairStiffnessModel(PAIR)
@@ -261,6 +265,21 @@ def test_the_table_interpolates_periodically_across_a_full_turn():
 def test_the_iso_6336_single_stiffness_of_21_57_teeth_worked_by_hand():
     # q' = 0.04723 + 0.15551 / 21 + 0.25791 / 57 = 0.059160 mm um/N; c' = 0.8 / q' = 13.523 N/(mm um)
     assert iso6336_single_stiffness(PAIR) == pytest.approx(13.523e9, rel=1e-4)
+
+
+def test_every_gear_takes_the_body_coefficients_refitted_on_the_fem_as_their_report_gives_them():
+    report = json.loads(BODY_REPORT.read_text())
+    assert {name: list(values) for name, values in FEM_BODY_COEFFICIENTS.coefficients.items()} == \
+        report["coefficients"]
+    assert list(FEM_BODY_COEFFICIENTS.hf_range) == report["hf_range"]
+    material = PAIR.material
+    alpha = MESH.load_angle(S[::600], on_pinion=True)
+    default = ToothModel(PAIR.pinion, material.youngs_modulus, material.shear_modulus).compliance(alpha)
+    sainsot = ToothModel(PAIR.pinion, material.youngs_modulus, material.shear_modulus,
+                         body=SAINSOT_BODY_COEFFICIENTS).compliance(alpha)
+    np.testing.assert_array_equal(default.bending, sainsot.bending)  # the body term alone differs
+    # Sainsot's table makes the tooth's body more compliant toward the tip (docs/body_compliance.md)
+    assert sainsot.body[-1] > 1.05 * default.body[-1]
 
 
 def test_the_gear_body_polynomial_is_used_without_warning_inside_its_fitted_range():

@@ -13,12 +13,15 @@ import pytest
 
 from drivetrain_model.faults import Fault, FaultType
 from drivetrain_model.geometry import GearPairParameters
+from drivetrain_model.mesh_stiffness import ToothModel
 from drivetrain_model.tooth_fem import (FemSettings, ToothFEM, build_mesh, cantilever_tip_deflection,
                                         compare_with_pem, path_positions, rigid_motion_at,
                                         timoshenko_tip_deflection)
+from drivetrain_lab.body_fit import family_gear, pem_cantilever
 
 
 REPORT = Path(__file__).resolve().parents[1] / "docs" / "stiffness_fem.json"
+BODY_REPORT = REPORT.with_name("body_compliance.json")
 PAIR = GearPairParameters()
 COARSE = FemSettings(tooth_element_size=0.4e-3)
 # The committed table's mesh is 0.1 mm; in the report's convergence study the coarse (0.4 mm) values lie within
@@ -73,6 +76,30 @@ def test_coarse_run_reproduces_the_committed_table(report, coarse_healthy, fault
     assert np.array_equal(fem == 0, committed_fem == 0)  # the same contacts have no load path
     loaded = committed_fem > 0
     np.testing.assert_allclose(fem[loaded], committed_fem[loaded], rtol=COARSE_TOLERANCE)
+
+
+def test_the_healthy_tooth_is_within_five_percent_of_the_fem_at_the_eight_positions(coarse_healthy):
+    comparison = compare_with_pem(PAIR, Fault(), path_positions(PAIR, 8), COARSE, coarse_healthy)
+    difference = comparison.pem / comparison.fem - 1
+    print(f"healthy PEM against FEM (0.4 mm): {np.round(100 * difference, 2)} %")
+    assert np.all(np.abs(difference) <= 0.05)
+
+
+def test_the_refitted_body_term_follows_the_fem_of_a_gear_in_its_family():
+    """One family gear (24 teeth, h_f 3.3) on the coarse mesh: what its FEM tooth on the ring adds to the PEM's
+    cantilever against the fitted body formula gives the error the fit left there (docs/body_compliance.json,
+    0.2 mm elements), within the coarse mesh's 1 %."""
+    report = json.loads(BODY_REPORT.read_text())
+    row = next(r for r in report["family"] if r["teeth"] == 24 and r["rim_ratio"] == 3.3)
+    gear = family_gear(24, 3.3)
+    alpha = np.asarray(row["alpha"])[::3]
+    bore = ToothFEM(gear, PAIR.material, Fault(), COARSE).solve(alpha)[1]
+    body = ToothModel(gear, PAIR.material.youngs_modulus, PAIR.material.shear_modulus).compliance(alpha).body
+    error = body / (bore - pem_cantilever(gear, alpha, PAIR.material)) - 1
+    reported = np.asarray(row["fit_error_beam"])[::3]
+    print(f"body fit error, coarse: {np.round(100 * error, 2)} %, reported {np.round(100 * reported, 2)} %")
+    np.testing.assert_allclose(error, reported, atol=0.01)
+    assert np.all(np.abs(error) < report["definitions"]["beam"]["fit_max"] + 0.01)
 
 
 @pytest.mark.parametrize("length", [0.10, 0.03])

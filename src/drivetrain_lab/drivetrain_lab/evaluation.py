@@ -91,15 +91,20 @@ def rates(rows):
 # What moved since the evaluation before it (at commit 691422a), stated once the run was looked at.
 CHANGES = """## What changed since the previous evaluation
 
-- Order tracking (`fault_detector_node.order_tracking`): every window the speed stream covers is resampled at
-  equal shaft angles before it is analysed, so a window is judged whatever the speed does within it, the
-  stream's first window included (before, it waited for a second window to tell a steady speed by). The same
-  recordings now give 3564 judged windows instead of 2970; false alarms 0.0 % as before; TRF 4 and TIFF 2
-  typed right in 100 % of the windows in every noise condition (94.4-98.9 % before: the speed ripple the
-  broken tooth puts on the shaft smeared their lines); TFF 3 and TFF 4 stage right move by 0.5-1.6 points
-  either way (they stay undetermined, issue 20); every other figure as before. The model is the same
-  calibration (not refitted).
-  Under a supply ramp and under a random load: `docs/machine_evaluation.md`.
+- The mesh stiffness: the gear-body term's coefficients are refitted on the project's FEM
+  (docs/body_compliance.md), which takes the healthy pinion tooth from -2 to -10 % of the FEM to within 1 %
+  (docs/stiffness_fem.md) and raises the mean mesh stiffness by 6 % (446 to 472 MN/m); the detector is calibrated again
+  on the new signals (`make calibrate`) and the bags re-recorded. Every detection and typing figure is as
+  before (false alarms 0.0 %, stage 1 0 %, TRF 4 / TIFF 2 typed 100 %). TFF 3 and TFF 4 are typed in every
+  window as before, but their stage is now left undetermined in 99.7 % of the windows (76.9 % and 92.9 %
+  before; right 0.3 %, was 22.8 % and 6.8 %; wrong 0.0 %, was 0.3 %): on the new signals the discriminant
+  named TFF 4 windows of the paper's rated point stage 3 with 0.81 posterior, above the 0.8 it asked for, so
+  the stage now needs 0.9 (`classifier.fit`). With 0.8 the same calibration gave TFF 3 / TFF 4 stage right
+  19.4 % / 2.5 %, wrong 0.0 % on these held-out points. TRF 4's mesh line stands 12.0 dB above the floor
+  (9.1 dB before).
+- Order tracking (`fault_detector_node.order_tracking`, the evaluation before this one): every window the speed
+  stream covers is resampled at equal shaft angles before it is analysed, so a window is judged whatever the
+  speed does within it. Under a supply ramp and under a random load: `docs/machine_evaluation.md`.
 """
 
 

@@ -6,7 +6,7 @@ Runs the 2D FEM tooth (drivetrain_model.tooth_fem, the package's "fem" extra) fo
 stage of TRF, TFF and TIFF at 24 positions along the path of contact (the table uses the paper's eight of
 them), next to the PEM (drivetrain_model.mesh_stiffness). Also: a mesh-convergence study, the decomposition of the
 healthy difference (cantilever vs gear body), the plane-strain and root-fillet variants, the local contact part
-against the PEM's Hertz term, and the pair's single stiffness against ISO 6336. About 8 minutes on 2 cores.
+against the PEM's Hertz term, and the pair's single stiffness against ISO 6336. About 10 minutes on 2 cores.
 """
 from __future__ import annotations
 
@@ -27,8 +27,8 @@ import numpy as np  # noqa: E402
 
 from drivetrain_model.faults import ALL_FAULTS, Fault, FaultType  # noqa: E402
 from drivetrain_model.geometry import GearPairParameters, Material, MeshGeometry  # noqa: E402
-from drivetrain_model.mesh_stiffness import (PairStiffnessModel, ToothModel, iso6336_single_stiffness,  # noqa: E402
-                                             mesh_stiffness)
+from drivetrain_model.mesh_stiffness import (SAINSOT_BODY_COEFFICIENTS, PairStiffnessModel, ToothModel,  # noqa: E402
+                                             iso6336_single_stiffness, mesh_stiffness)
 from drivetrain_model.tooth_fem import (FemSettings, ToothFEM, cantilever_tip_deflection,  # noqa: E402
                                         compare_with_pem, path_positions, timoshenko_tip_deflection,
                                         tooth_compliance)
@@ -85,6 +85,8 @@ def diagnostics(pair, settings: FemSettings, s: np.ndarray) -> dict:
     material = pair.material
     alpha = MeshGeometry(pair).load_angle(s, on_pinion=True)
     pem = ToothModel(pair.pinion, material.youngs_modulus, material.shear_modulus).compliance(alpha)
+    sainsot = ToothModel(pair.pinion, material.youngs_modulus, material.shear_modulus,
+                         body=SAINSOT_BODY_COEFFICIENTS).compliance(alpha)
     healthy = ToothFEM(pair.pinion, material, Fault(), settings)
     patch, section = healthy.solve(alpha)
     clamped = ToothFEM(pair.pinion, material, Fault(), replace(settings, support="root")).solve(alpha)[1]
@@ -94,9 +96,10 @@ def diagnostics(pair, settings: FemSettings, s: np.ndarray) -> dict:
     hertz = PairStiffnessModel(pair).hertz_compliance  # eq. (2), per unit face width
     k = lambda c: (1.0 / np.asarray(c) / UNIT).tolist()  # noqa: E731  compliance per width -> N/(mm um)
     return {
-        "fem_bore": k(section), "pem_total": k(pem.total),
+        "fem_bore": k(section), "pem_total": k(pem.total), "pem_total_sainsot": k(sainsot.total),
         "fem_clamped_root": k(clamped), "pem_cantilever": k(pem.total - pem.body),
         "fem_body_compliance": ((section - clamped) * UNIT).tolist(), "pem_body_compliance": (pem.body * UNIT).tolist(),
+        "pem_body_compliance_sainsot": (sainsot.body * UNIT).tolist(),
         "fem_plane_strain": k(strain), "fem_fillet": k(fillet),
         "local_over_hertz": ((patch - section) / hertz).tolist(),
     }
@@ -323,12 +326,17 @@ def markdown(pair, data: dict) -> str:
               "Healthy tooth at the eight positions [N/(mm um)] unless noted:", "",
               "| quantity | " + " | ".join(f"pos {i + 1}" for i in range(8)) + " |", "|---|" + "---|" * 8,
               "| FEM, bore fixed (the table's) | " + " | ".join(fmt(d["fem_bore"])) + " |",
-              "| PEM, bending + shear + axial + body | " + " | ".join(fmt(d["pem_total"])) + " |",
+              "| PEM, bending + shear + axial + body (the table's) | " + " | ".join(fmt(d["pem_total"])) + " |",
+              "| PEM, the same with Sainsot's body coefficients (eq. 8) | " + " | ".join(fmt(d["pem_total_sainsot"]))
+              + " |",
               "| FEM, tooth clamped on its root chord | " + " | ".join(fmt(d["fem_clamped_root"])) + " |",
               "| PEM, cantilever only (no body) | " + " | ".join(fmt(d["pem_cantilever"])) + " |",
               "| body compliance [mm um/N]: FEM (bore - clamped) | " + " | ".join(fmt(d["fem_body_compliance"], 4))
               + " |",
-              "| body compliance [mm um/N]: PEM (Sainsot) | " + " | ".join(fmt(d["pem_body_compliance"], 4)) + " |",
+              "| body compliance [mm um/N]: PEM (refitted, docs/body_compliance.md) | "
+              + " | ".join(fmt(d["pem_body_compliance"], 4)) + " |",
+              "| body compliance [mm um/N]: PEM (Sainsot) | " + " | ".join(fmt(d["pem_body_compliance_sainsot"], 4))
+              + " |",
               "| FEM, plane strain | " + " | ".join(fmt(d["fem_plane_strain"])) + " |",
               "| FEM, root fillet 0.38 m | " + " | ".join(fmt(d["fem_fillet"])) + " |",
               "| local contact part / PEM Hertz compliance [-] | " + " | ".join(fmt(d["local_over_hertz"])) + " |",
@@ -379,75 +387,77 @@ def markdown(pair, data: dict) -> str:
     return "\n".join(lines)
 
 
-ROSS_DIFFERENCES = """Where and why they differ. Both use the same Hertz term (eq. 2), the same Sainsot body polynomial
-and the same beam terms (shear factor 1.2, plane stress), and the same contact ratio. They differ in three
-places, all in ROSS's tooth: (1) below the base circle ROSS integrates over the trochoid the rack cutter's tip
-(radius 0.38 m) generates, which is thicker at the root than the paper's straight segment: ROSS's higher
-stiffness is of the size the FEM's fillet variant adds to the healthy tooth (+8 to +12 %), though this run does
-not separate the three causes; (2) its body term
-measures u_f from the root circle to the contact point's radius rather than to where the line of action meets
-the centre line (more body compliance, the other way); (3) it maps the pinion angle linearly onto the contact's
-pressure angle rather than onto the roll angle, which bends the curve within the mesh period without moving
-its mean much. The project keeps the paper's straight segment (the paper's Fig. 2)."""
+ROSS_DIFFERENCES = """Where and why they differ. Both use the same Hertz term (eq. 2), the same beam terms (shear
+factor 1.2, plane stress) and the same contact ratio. They differ in four places: (1) the body term: ROSS uses Sainsot's
+coefficients (the paper's eq. 8), this project the refit on its FEM (docs/body_compliance.md), less compliant
+toward the tip; with Sainsot's coefficients this project's curve lay 9-10 % below ROSS's, with the refit about
+5 %. The other three are in ROSS's tooth: (2) below the base circle ROSS integrates over the trochoid the rack
+cutter's tip (radius 0.38 m) generates, which is thicker at the root than the paper's straight segment: the FEM's
+fillet variant adds 8 to 11 % to the healthy tooth, though this run does not separate the causes; (3) its body
+term measures u_f from the root circle to the contact point's radius rather than to where the line of action
+meets the centre line (more body compliance, the other way); (4) it maps the pinion angle linearly onto the
+contact's pressure angle rather than onto the roll angle, which bends the curve within the mesh period without
+moving its mean much. The project keeps the paper's straight segment (the paper's Fig. 2)."""
 
 
 CAUSES = """## Causes, and which model to trust where
 
 Read with the tables above (numbers from this run; positions 1-8 as in the tables).
 
-- **The healthy offset** (PEM softer, growing toward the tip) has two parts. The cantilever: with the tooth
-  clamped on its root chord the PEM's bending + shear + axial terms are about 8-10 % more compliant than the FEM
-  at every position, the plane-sections beam (shear factor 1.2) on a tooth 18 mm high on a 14 mm root; the
-  FEM's own check on a rectangular cantilever of the same proportions is within 0.5 % of Timoshenko, so this is
-  the tapered, short tooth, not the elements. The body: Sainsot's polynomial matches the FEM body (bore fixed,
-  less root-clamped) within 1 % near the root and is about 13 % above it at the tip, where the body carries
-  57-78 % of the tooth's compliance (this FEM leaves the neighbouring teeth out, as the cantilever model does;
-  how Sainsot's FEM treated them decides part of the difference). Measuring the FEM as the PEM's terms are
-  defined (the plane-section motion of the loaded section) closed the healthy gap near the root to about
-  2.5 %; the target of 5 % is met at positions 1-4 and missed toward the tip (up to about 10 %), the body
-  term's share. Correcting it would mean replacing Sainsot's fit, which the paper uses; left as is, stated here.
-- **TRF 1-3**: the paper's limiting line (ref. [29]) made TRF 2-3 20-62 % too soft in the single-pair zone. The
-  project's effective sections (what the load reaches from above without crossing the crack, 45 deg spreading
-  below the tip, the wedge above the mouth hanging from the crack's highest point; `RootCrackGeometry`) bring
-  TRF 1 within about 4 % everywhere and TRF 2-3 to within about 14 % at positions 4-8 (the single-pair zone and
-  above). Still missed: contacts on the wedge or just above the crack tip (positions 1-3 of TRF 2, 1-2 of TRF 3),
-  where the FEM is 24-57 % softer than the PEM. There the load runs past the crack tip, whose stress
+- **The healthy tooth** now follows the FEM within 1 % at every position. The offset it had (-2 to -10 %,
+  the row with Sainsot's coefficients in the diagnostics table) was the body term: Sainsot's polynomial (the
+  paper's eq. 8) puts up to 13 % more compliance in the body than this FEM near the tip, where the body carries
+  more than half of the tooth's compliance, and -14 to +38 % across other gear proportions. Its coefficients
+  are refitted on the FEM of 35 other gears (docs/body_compliance.md; this pair is not among them, so the
+  agreement here is a check, not the fit). The refitted body is what the FEM tooth on its ring adds to the
+  PEM's own cantilever. The cantilever alone, against the FEM tooth clamped on its root chord, still reads
+  8-10 % soft: the FEM's clamp holds every point of the chord, which no beam's root section does, and the
+  tooth is short and deep (loads 5-18 mm above a 14 mm root); the FEM's check on a rectangular cantilever
+  (within 0.5 % of Timoshenko) shows the elements are not the cause. So the split between cantilever and body
+  is a matter of definition; the whole tooth on its ring, what the mesh stiffness uses, is not.
+- **TRF 1-3** (bound 10 %: missed by all three). The paper's limiting line (ref. [29]) made TRF 2-3 20-62 % too
+  soft in the single-pair zone. The project's effective sections (what the load reaches from above without
+  crossing the crack, 45 deg spreading below the tip, the wedge above the mouth hanging from the crack's highest
+  point; `RootCrackGeometry`) bring TRF 1 within 5 % at positions 1-4, but its crack costs too little stiffness
+  for loads toward the tip (+9 to +13 % at positions 6-8); the old healthy offset (-7 to -10 % there) had hidden
+  that, and TRF 1 read 3 % with Sainsot's body. TRF 2-3 stay within about 12 % at positions 4-7. Still missed:
+  contacts on the wedge or just above the crack tip (positions 1-3 of TRF 2, 1-2 of TRF 3), where the FEM is
+  26-60 % softer than the PEM, and TRF 2's tip (+20 %). There the load runs past the crack tip, whose stress
   concentration adds a compliance no cross-section model has (fracture mechanics' crack compliance, from the
-  stress intensity factor); and the FEM's slits have no contact, so where the load presses the crack faces
-  together they pass through each other and the FEM is softer than a real cracked tooth. Neither model is the
-  truth there; the vibration is most sensitive to the single-pair zone, where the PEM now follows the FEM.
-- **TFF 1**: the paper's eqs. (11)-(12) keep one side of the stage-1 crack only (the ligament for a load
-  below d_6, the part behind it for a load above); against the FEM that was -12 to -24 % at positions 5-8. The
-  crack is interior and closed at both ends, so both sides carry: with the two strips bending each about its own
-  axis (`faults._flank_fracture_cases`) positions 1-6 agree within about 3 %; at 7-8 the PEM stays about 9 and
-  17 % soft, the healthy offset (9-10 % there) and the split-beam's lower bound (joined at both ends, the strips
-  also act as a frame). A search over the geometry readings (gamma 20-35 deg, d_6 10-12.5 mm, d_2 6-7 mm, with
-  the paper's own eqs. 11-12) found none within 10 % (21-59 %): the rule, not the geometry, was the cause.
-- **TFF 3 at the tip (+95 %)**: the tip piece above the main crack hangs on the strip between the lower branch
+  stress intensity factor: the missing piece of these models, not built); and the FEM's slits have no contact,
+  so where the load presses the crack faces together they pass through each other and the FEM is softer than a
+  real cracked tooth. Neither model is the truth there.
+- **TFF 1** (within 10 %): the paper's eqs. (11)-(12) keep one side of the stage-1 crack only (the ligament for
+  a load below d_6, the part behind it for a load above); against the FEM that was -12 to -24 % at positions 5-8.
+  The crack is interior and closed at both ends, so both sides carry: with the two strips bending each about its
+  own axis (`faults._flank_fracture_cases`) positions 1-7 agree within about 5 %; at position 8 the PEM is about
+  9 % soft, the split beam's lower bound (joined at both ends, the strips also act as a frame). A search over
+  the geometry readings (gamma 20-35 deg, d_6 10-12.5 mm, d_2 6-7 mm, with the paper's own eqs. 11-12) found
+  none within 10 % (21-59 %): the rule, not the geometry, was the cause.
+- **TFF 3 at the tip (+106 %)**: the tip piece above the main crack hangs on the strip between the lower branch
   and the unloaded flank. The PEM adds the sections h_x - h_2 and h_x + h_1 as if the load went straight down a
   centred beam; in the FEM the load runs around the crack tip at d_1 through an eccentric strip and the piece is
   about half as stiff. Trust the FEM. (The spalled positions 6-7 agree: both zero.) No geometry reading of the
   same search meets 10 % at the tip (48-98 %); the eccentric strip needs a load-path model of its own, not
-  built yet. Positions 1-5 agree within 4.3 %.
-- **TFF 2 (within the paper's 20 %)**: the ligament near d_3 is as thin as the crack makes it; the difference
-  peaks at positions 6-7 (+10, -13 %), where the ligament thickness goes to zero, as the paper describes.
-  Relative to healthy the PEM's crack costs less stiffness than the FEM's at positions 5-8 (up to +23 %): the
-  healthy offset hides part of it. TFF 3-4 show about +11 % at position 5, just below the spall.
-- **TIFF 1 (-2 to -9 %, bound 5 %)**: the healthy offset; relative to healthy the two agree within about 5 %
-  (positions 6-7, where the PEM's crack costs less). It meets 5 % at positions 1-4 and 6 and misses
-  it at 5, 7 and 8 (at most 9.4 %), where the healthy tooth misses it too. Our FEM crack is the straight
-  interior crack at gamma through the
-  centre line spanning d_7...d_8; the PEM replaces it by a narrowing 2h_x - 2h_1 for loads in that span and a
-  ligament 2h_0 for loads above d_8, numbers that do not follow from one crack shape. The PEM's h_0 was chosen
-  to reproduce the paper's words, not a geometry; the FEM is the better statement of a real crack, but
-  the paper's own crack shape is not given, so neither is a reference for the paper's curve.
+  built yet. Positions 1-4 agree within 4.5 %, position 5 (just below the spall) +9.6 %.
+- **TFF 2 (within the paper's 20 %, barely)**: the ligament near d_3 is as thin as the crack makes it; the
+  difference peaks at positions 6 and 8 (+19, +18 %) and is -9 % at 7, where the ligament thickness goes to zero,
+  as the paper describes. With Sainsot's body the healthy offset hid part of it (+13 % at most then). TFF 3-4 show
+  +8 to +10 % at position 5, just below the spall.
+- **TIFF 1 (within 5 %)**: at most +4.7 % (position 6), where the PEM's crack costs less than the FEM's. Our FEM
+  crack is the straight interior crack at gamma through the centre line spanning d_7...d_8; the PEM replaces it
+  by a narrowing 2h_x - 2h_1 for loads in that span and a ligament 2h_0 for loads above d_8, numbers that do not
+  follow from one crack shape. The PEM's h_0 was chosen to reproduce the paper's words, not a geometry; the FEM
+  is the better statement of a real crack, but the paper's own crack shape is not given, so neither is a
+  reference for the paper's curve.
 - **TIFF 2 at position 4 (FEM about 21, PEM 0)**: the contact there (d = 8.89 mm) lies 0.09 mm above the plateau
   d_9 = 8.8 mm where the segment broke away. The PEM's point load is on the lost segment; the FEM's 0.8 mm load
   patch reaches below the crack mouth onto the tooth that remains, which carries it. The paper's Table 4 has
   stage 2 at zero from position 4 on, which bounds d_9 below 8.89 mm (see `InteriorFatigueGeometry`).
-- **Modelling choices** would widen the gap, not close it: plane strain and a real root fillet make the FEM
-  stiffer still (the diagnostics table). Against ISO 6336 (the table above) both the PEM pair and the FEM teeth
-  with the PEM's Hertz term lie below c'; plane strain and a fillet move the FEM toward it.
+- **Modelling choices** move the FEM, and with the refitted body the PEM would have to follow: plane strain
+  and a real root fillet make the FEM tooth 5-11 % stiffer (the diagnostics table); the refit is for the
+  PEM's outline in plane stress. Against ISO 6336 (the table above) both the PEM pair and the FEM teeth with
+  the PEM's Hertz term lie below c'; plane strain and a fillet move the FEM toward it.
 """.splitlines()
 
 
@@ -463,12 +473,16 @@ def findings(data: dict) -> list[str]:
     healthy_gap = pem_h / fem_h - 1
     cant = np.array(d["pem_cantilever"]) / np.array(d["fem_clamped_root"]) - 1
     body = np.array(d["pem_body_compliance"]) / np.array(d["fem_body_compliance"]) - 1
+    body_sainsot = np.array(d["pem_body_compliance_sainsot"]) / np.array(d["fem_body_compliance"]) - 1
+    gap_sainsot = np.array(d["pem_total_sainsot"]) / fem_h - 1
     out = [f"- Healthy tooth: PEM against FEM {100 * healthy_gap.min():+.1f} to {100 * healthy_gap.max():+.1f} % "
-           f"(target 5 %: {'met' if np.all(np.abs(healthy_gap) <= 0.05) else 'missed'}). Split: the cantilever "
-           "part alone (tooth clamped on its root chord) "
-           f"{100 * cant.min():+.1f} to {100 * cant.max():+.1f} % in stiffness; Sainsot's body compliance "
-           f"against the FEM body (bore-fixed less root-clamped) {100 * body.min():+.0f} to {100 * body.max():+.0f} %. "
-           "Every fault stage inherits this offset where its crack does not matter."]
+           f"(target 5 %: {'met' if np.all(np.abs(healthy_gap) <= 0.05) else 'missed'}); with Sainsot's body "
+           f"coefficients {100 * gap_sainsot.min():+.1f} to {100 * gap_sainsot.max():+.1f} %. Split: the "
+           "cantilever part alone (tooth clamped on its root chord) "
+           f"{100 * cant.min():+.1f} to {100 * cant.max():+.1f} % in stiffness; the refitted body compliance "
+           f"against the FEM body (bore-fixed less root-clamped) {100 * body.min():+.1f} to {100 * body.max():+.1f} %, "
+           f"Sainsot's {100 * body_sainsot.min():+.0f} to {100 * body_sainsot.max():+.0f} %. "
+           "Every fault stage inherits the healthy offset where its crack does not matter."]
     strain = np.array(d["fem_plane_strain"]) / fem_h - 1
     fillet = np.array(d["fem_fillet"]) / fem_h - 1
     out.append(f"- Modelling choices move the FEM: plane strain "

@@ -136,7 +136,9 @@ class ToothProfile:
             self.alpha_start = -self.alpha2
         else:
             self.alpha_start = math.tan(math.acos(rb / rr)) - self.alpha2
-        self.d1 = float(self.x_of_alpha(self.alpha_start))  # straight segment (0 when the root is above base)
+        # the straight segment's length (none when the root circle is above the base circle; x_of_alpha would
+        # give a round-off length there that puts a wrong root thickness at x = 0)
+        self.d1 = float(self.x_of_alpha(self.alpha_start)) if rr < rb else 0.0
         self.x_tip = float(self.x_of_alpha(self.alpha_tip))
         # Section table x -> h_x; the involute part sampled uniformly in alpha (dense where h changes fast).
         alphas = np.linspace(self.alpha_start, self.alpha_tip, samples)

@@ -2,7 +2,8 @@
 
 Single tooth pair: Hertz contact (eq. 2), bending, shear and axial compression of each tooth (eqs. 3-5,
 with A_x = t L and I_x = t^3 L / 12 for the section thickness t, 2 h_x when intact), and the gear body of each
-gear (eq. 7, Sainsot et al. 2004), all in series (eq. 9). The mesh stiffness at a pinion angle sums the pairs
+gear (eq. 7: Sainsot et al.'s formula with its coefficients refitted on the project's FEM), all in series
+(eq. 9). The mesh stiffness at a pinion angle sums the pairs
 in contact; pinion tooth 0 carries the fault.
 
 The beam integrals are evaluated for every contact position at once from cumulative sums over the tooth's
@@ -18,41 +19,62 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import body_fit
 from .faults import Fault, MeshingCase, meshing_cases
 from .geometry import GearPairParameters, GearParameters, MeshGeometry, ToothProfile
-
-# Table 1 (Sainsot et al. 2004): X* = A/theta_f^2 + B h_f^2 + C h_f/theta_f + D/theta_f + E h_f + F
-BODY_COEFFICIENTS = {
-    "L": (-5.574e-5, -1.9986e-3, -2.3015e-4, 4.7702e-3, 0.0271, 6.8045),
-    "M": (60.111e-5, 28.100e-3, -83.431e-4, -9.9256e-3, 0.1624, 0.9086),
-    "P": (-50.952e-5, 185.50e-3, 0.0538e-4, 53.300e-3, 0.2895, 0.9236),
-    "Q": (-6.2042e-5, 9.0889e-3, -4.0964e-4, 7.8297e-3, -0.1472, 0.6904),
-}
-# The range of gear proportions the polynomial was fitted on (as reported with the fit and warned about by
-# published implementations): outside it the body term is an extrapolation.
-BODY_FIT_RANGE_HF = (1.4, 7.0)
-BODY_FIT_RANGE_THETA_F = (0.01, 0.12)  # [rad]
 
 MIN_SECTION_THICKNESS = 1e-9  # [m] a section a crack has cut through carries (almost) nothing
 
 
-def body_coefficients(gear: GearParameters, root_half_angle: float) -> dict[str, float]:
-    """L*, M*, P*, Q* of eq. (8).
+@dataclass(frozen=True)
+class BodyTable:
+    """The coefficients L*, M*, P*, Q* of eq. (7), each X* = A/theta_f^2 + B h_f^2 + C h_f/theta_f + D/theta_f
+    + E h_f + F (Sainsot et al.'s form), and the gear proportions they were fitted on.
 
-    h_f and theta_f follow Sainsot et al., where the polynomial comes from: h_f = r_f / r_int (root radius over
-    bore radius, > 1) and theta_f = the tooth's half angle on the root circle (alpha_3 here). The paper's
-    sentence after eq. (8) states the inverse ratio; with it h_f < 1 lies outside the fitted range and the
-    body compliance comes out negative for these gears, so we take Sainsot's definition.
+    h_f = r_f / r_int (root radius over bore radius, > 1) and theta_f = the tooth's half angle on the root circle
+    (alpha_3 here), as Sainsot et al. define them. The paper's sentence after eq. (8) states the inverse ratio;
+    with it h_f < 1 lies outside any fitted range and the body compliance comes out negative for these gears.
     """
+
+    coefficients: dict[str, tuple[float, float, float, float, float, float]]
+    hf_range: tuple[float, float]
+    theta_range: tuple[float, float]  # [rad]
+
+    def at(self, hf, theta) -> dict[str, np.ndarray]:
+        return {name: a / theta ** 2 + b * hf ** 2 + c * hf / theta + d / theta + e * hf + f
+                for name, (a, b, c, d, e, f) in self.coefficients.items()}
+
+
+# Table 1 of Sainsot et al. (2004), the paper's eq. (8), with the range of proportions it was fitted on (as
+# reported with the fit and warned about by published implementations).
+SAINSOT_BODY_COEFFICIENTS = BodyTable({
+    "L": (-5.574e-5, -1.9986e-3, -2.3015e-4, 4.7702e-3, 0.0271, 6.8045),
+    "M": (60.111e-5, 28.100e-3, -83.431e-4, -9.9256e-3, 0.1624, 0.9086),
+    "P": (-50.952e-5, 185.50e-3, 0.0538e-4, 53.300e-3, 0.2895, 0.9236),
+    "Q": (-6.2042e-5, 9.0889e-3, -4.0964e-4, 7.8297e-3, -0.1472, 0.6904),
+}, hf_range=(1.4, 7.0), theta_range=(0.01, 0.12))
+# The same form refitted on the project's FEM (docs/body_compliance.md): the body term every gear uses.
+FEM_BODY_COEFFICIENTS = BodyTable(body_fit.COEFFICIENTS, body_fit.HF_RANGE, body_fit.THETA_F_RANGE)
+
+
+def body_coefficients(gear: GearParameters, root_half_angle: float,
+                      table: BodyTable = FEM_BODY_COEFFICIENTS) -> dict[str, float]:
+    """L*, M*, P*, Q* of eq. (7) for ``gear``; warns when its proportions lie outside the table's fit."""
     hf = gear.root_radius / gear.bore_radius
     theta = root_half_angle
-    if not (BODY_FIT_RANGE_HF[0] <= hf <= BODY_FIT_RANGE_HF[1]
-            and BODY_FIT_RANGE_THETA_F[0] <= theta <= BODY_FIT_RANGE_THETA_F[1]):
+    if not (table.hf_range[0] <= hf <= table.hf_range[1] and table.theta_range[0] <= theta <= table.theta_range[1]):
         warnings.warn(f"gear body polynomial used outside its fitted range: h_f = {hf:.2f} (fitted "
-                      f"{BODY_FIT_RANGE_HF}), theta_f = {theta:.4f} rad (fitted {BODY_FIT_RANGE_THETA_F})",
+                      f"{table.hf_range}), theta_f = {theta:.4f} rad (fitted {table.theta_range})",
                       RuntimeWarning, stacklevel=3)
-    return {name: a / theta ** 2 + b * hf ** 2 + c * hf / theta + d / theta + e * hf + f
-            for name, (a, b, c, d, e, f) in BODY_COEFFICIENTS.items()}
+    return table.at(hf, theta)
+
+
+def body_ratio(profile: ToothProfile, alpha1):
+    """u_f / s_f of eq. (7): the height of the point where the line of action meets the centre line above the
+    root circle, over the root thickness."""
+    d, h = profile.x_of_alpha(alpha1), profile.h_of_alpha(alpha1)
+    u_f = d + profile.root_chord_height - h * np.tan(alpha1) - profile.gear.root_radius
+    return u_f / profile.root_thickness
 
 
 @dataclass(frozen=True)
@@ -74,7 +96,7 @@ class ToothModel:
     """Compliance of one tooth (possibly faulty) as a function of its load angle alpha_1."""
 
     def __init__(self, gear: GearParameters, youngs_modulus: float, shear_modulus: float,
-                 fault: Fault = Fault(), cells: int = 3000):
+                 fault: Fault = Fault(), cells: int = 3000, body: BodyTable = FEM_BODY_COEFFICIENTS):
         self.profile = profile = ToothProfile(gear)
         self.youngs_modulus, self.shear_modulus = youngs_modulus, shear_modulus
         self.cases: list[MeshingCase] = meshing_cases(fault, profile)
@@ -108,7 +130,7 @@ class ToothModel:
                 ts = np.where(inside, t_rule if rule.shear_thickness is None else rule.shear_thickness(xm, hm), ts)
             self._cumulative.append(section_integrals(edges, t, ts))
         self._axial = _cumsum0(dx / (2.0 * hm))  # the paper keeps axial compression unchanged by cracks
-        self._body = body_coefficients(gear, profile.alpha3)
+        self._body = body_coefficients(gear, profile.alpha3, body)
 
     def contact_height(self, alpha1):
         """d: distance from the root to the contact point along the centre line."""
@@ -141,9 +163,7 @@ class ToothModel:
                                         piece_centre, E, G)
             bending[sel], shear[sel] = below[0] + piece[0], below[1] + piece[1]
         axial = s ** 2 / E * np.interp(d, self.edges, self._axial)
-        gear = self.profile.gear
-        u_f = d + self.profile.root_chord_height - h * np.tan(alpha1) - gear.root_radius
-        ratio = u_f / self.profile.root_thickness
+        ratio = body_ratio(self.profile, alpha1)
         k = self._body
         body = c ** 2 / E * (k["L"] * ratio ** 2 + k["M"] * ratio + k["P"] * (1.0 + k["Q"] * np.tan(alpha1) ** 2))
         return ToothCompliance(bending, shear, axial, body, carries)

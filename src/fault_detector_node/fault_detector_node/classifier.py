@@ -9,7 +9,9 @@ Two steps, both fitted by ``fit`` on labelled feature vectors that the calibrati
    one with the largest summed posterior. If that sum is below ``type_confidence`` the answer is "fault, type
    undetermined": early stages look alike (the paper says so too) and a guess would not help anyone. The
    stage is the type's most probable one; if it holds less than ``stage_confidence`` of the type's posterior
-   the answer is the type with stage 0, "stage undetermined" (TFF 3 and TFF 4 differ only near the tip).
+   the answer is the type with stage 0, "stage undetermined" (TFF 3 and TFF 4 differ only near the tip). The
+   discriminant's posteriors between those two are overconfident: at 0.8 it named TFF 4 windows of the paper's
+   rated point stage 3 with 0.81; the calibration asks for 0.9.
 
 All features are baseline-free, so a bag that starts faulty is diagnosed as well as a live run. Given a machine's
 own healthy baseline (``baseline.py``), detection is relative to it instead.
@@ -145,7 +147,7 @@ class FaultClassifier:
         return Verdict(VerdictKind.FAULT, kind, stage, float(p_type), distance, f"{kind} stage {stage}; {detail}")
 
 
-def fit(vectors: np.ndarray, labels: list[FaultLabel], type_confidence: float = 0.8, stage_confidence: float = 0.8,
+def fit(vectors: np.ndarray, labels: list[FaultLabel], type_confidence: float = 0.8, stage_confidence: float = 0.9,
         margin: float = 1.2) -> dict:
     """The model from labelled feature vectors."""
     labels = np.array([str(label) for label in labels])
