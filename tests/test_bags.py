@@ -141,6 +141,12 @@ def rewrite(source: Path, target: Path, compression: str) -> None:
     assert not report.problems, report.problems
 
 
+def listed_messages(bag: Path) -> int:
+    """The messages the bag's metadata.yaml counts."""
+    return sum(t["message_count"] for t in yaml.safe_load((bag / "metadata.yaml").read_text())[
+        "rosbag2_bagfile_information"]["topics_with_message_count"])
+
+
 def replay_with_zeros_in_the_middle(bag: Path) -> tuple[int, int, str]:
     """(messages metadata.yaml lists, messages the replay read, its output) after 4 KiB of the bag's .mcap, in
     the middle, are overwritten with zeros."""
@@ -151,9 +157,7 @@ def replay_with_zeros_in_the_middle(bag: Path) -> tuple[int, int, str]:
     mcap.write_bytes(bytes(data))
     code, out = run_replay(bag)
     assert "Traceback" not in out, out
-    listed = sum(t["message_count"] for t in yaml.safe_load((bag / "metadata.yaml").read_text())[
-        "rosbag2_bagfile_information"]["topics_with_message_count"])
-    return listed, int(re.search(r"windows from (\d+) messages", out).group(1)), out
+    return listed_messages(bag), int(re.search(r"windows from (\d+) messages", out).group(1)), out
 
 
 def test_damaged_bags_give_a_clear_message_and_what_can_be_recovered(tmp_path):
@@ -268,7 +272,7 @@ def test_player_publishes_a_bag_back_into_a_live_detector(namespace):
     assert all((r.fault_type, r.stage) == ("flank_fracture", 2) for r in reports if r.verdict == VerdictKind.FAULT), \
         reports
     assert reports[0].window_first_sample_index == 3 * 20000  # the bag's own timeline
-    assert "played 2107 messages" in player_out and "Traceback" not in out + player_out
+    assert f"played {listed_messages(bag)} messages" in player_out and "Traceback" not in out + player_out
 
 
 def test_zstd_chunk_compression_keeps_the_bag_readable(tmp_path):

@@ -60,9 +60,10 @@ def test_the_healthy_tooth_is_one_intact_case():
 
 @pytest.mark.parametrize("angle, spread", [(45.0, 45.0), (30.0, 45.0), (45.0, 20.0)])
 def test_the_root_crack_keeps_what_the_load_reaches_without_crossing_it(angle, spread):
-    """A V crack from the loaded root corner: sections above its highest point whole; below the tip the stress
-    spreads at the spread angle back toward the crack face; beside the falling branch up to that branch; the
-    wedge between the rising branch and the loaded flank hangs from the highest point."""
+    """A V crack from the loaded root corner: above its highest point the sections lose the crack's shadow (the
+    material between the loaded flank and a line rising from that point at the spread angle); below the tip the
+    stress spreads at the spread angle back toward the crack face; beside the falling branch up to that branch;
+    the wedge between the rising branch and the loaded flank hangs from the highest point."""
     geo = RootCrackGeometry(angle=math.radians(angle), spread_angle=math.radians(spread))
     h0 = float(PROFILE.half_thickness(0.0))
     tan, tan_spread = math.tan(geo.angle), math.tan(geo.spread_angle)
@@ -74,8 +75,9 @@ def test_the_root_crack_keeps_what_the_load_reaches_without_crossing_it(angle, s
         else:  # past the centre line, falling toward the opposite root
             y_tip = -h0 * (2 * f - 1)
             x_peak, x_tip = h0 / tan, (h0 + y_tip) / tan
+        y_peak = h0 - x_peak * tan
         edge = np.where(X < x_tip, np.minimum.reduce([face, y_tip + (x_tip - X) * tan_spread, H]),
-                        np.where(X < x_peak, X * tan - h0, H))
+                        np.where(X < x_peak, X * tan - h0, np.minimum(y_peak + (X - x_peak) * tan_spread, H)))
         t = H + edge
         name = f"TRF {stage}"
         cases = meshing_cases(Fault(FaultType.ROOT_FRACTURE, stage, root_crack=geo), PROFILE)

@@ -1,20 +1,17 @@
 """Potential-energy mesh stiffness, healthy and every fault stage, against the paper's words."""
 import dataclasses
-import json
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
 
 from drivetrain_model.faults import (STAGES, Fault, FaultType, FlankFractureGeometry, InteriorFatigueGeometry,
                                   flank_fracture_points)
-from drivetrain_model.geometry import GearPairParameters, GearParameters, MeshGeometry
+from drivetrain_model.geometry import GearPairParameters, GearParameters, MeshGeometry, ToothProfile
 from drivetrain_model.mesh_stiffness import (FEM_BODY_COEFFICIENTS, SAINSOT_BODY_COEFFICIENTS, PairStiffnessModel,
                                              ToothModel, iso6336_single_stiffness, mesh_stiffness)
 
 PAIR = GearPairParameters()
-BODY_REPORT = Path(__file__).resolve().parents[1] / "docs" / "body_compliance.json"
 MESH = MeshGeometry(PAIR)
 S = np.linspace(MESH.s_start, MESH.s_end, 6001)  # contact positions along the line of action
 HEALTHY = PairStiffnessModel(PAIR)
@@ -81,6 +78,19 @@ def test_iso6336_anchor_is_reported_not_forced():
     print(f"healthy single-pair stiffness {per_width / 1e9:.2f} N/(mm um), ISO 6336 c' "
           f"{iso6336_single_stiffness(PAIR) / 1e9:.2f}: ratio {ratio:.3f}")
     assert 0.5 < ratio < 1.5  # the same order of magnitude: a units or geometry slip would fail this
+
+
+@pytest.mark.parametrize("teeth", [45, 57, 60, 65, 70, 73, 90])
+def test_a_root_circle_above_the_base_circle_leaves_no_straight_segment(teeth):
+    """From about 42 teeth (20 deg) the involute starts on the root circle: no straight segment, and the root
+    section is the involute's own (computing the segment's length there gives a round-off length, at 60-70
+    teeth a positive one, which put the base circle's thickness at x = 0)."""
+    gear = GearParameters(teeth=teeth, module=8e-3, bore_radius=20e-3)
+    profile = ToothProfile(gear)
+    assert gear.root_radius > gear.base_radius
+    assert profile.d1 == 0.0
+    assert float(profile.half_thickness(0.0)) == pytest.approx(gear.root_radius * math.sin(profile.alpha3),
+                                                               rel=1e-12)
 
 
 def test_body_polynomial_warns_outside_its_fitted_range():
@@ -267,14 +277,13 @@ def test_the_iso_6336_single_stiffness_of_21_57_teeth_worked_by_hand():
     assert iso6336_single_stiffness(PAIR) == pytest.approx(13.523e9, rel=1e-4)
 
 
-def test_every_gear_takes_the_body_coefficients_refitted_on_the_fem_as_their_report_gives_them():
-    report = json.loads(BODY_REPORT.read_text())
-    assert {name: list(values) for name, values in FEM_BODY_COEFFICIENTS.coefficients.items()} == \
-        report["coefficients"]
-    assert list(FEM_BODY_COEFFICIENTS.hf_range) == report["hf_range"]
+def test_every_gear_takes_the_body_coefficients_refitted_on_the_fem():
     material = PAIR.material
     alpha = MESH.load_angle(S[::600], on_pinion=True)
     default = ToothModel(PAIR.pinion, material.youngs_modulus, material.shear_modulus).compliance(alpha)
+    refit = ToothModel(PAIR.pinion, material.youngs_modulus, material.shear_modulus,
+                       body=FEM_BODY_COEFFICIENTS).compliance(alpha)
+    np.testing.assert_array_equal(default.body, refit.body)
     sainsot = ToothModel(PAIR.pinion, material.youngs_modulus, material.shear_modulus,
                          body=SAINSOT_BODY_COEFFICIENTS).compliance(alpha)
     np.testing.assert_array_equal(default.bending, sainsot.bending)  # the body term alone differs

@@ -13,7 +13,7 @@ import pytest
 
 from drivetrain_model.faults import Fault, FaultType
 from drivetrain_model.geometry import GearPairParameters
-from drivetrain_model.mesh_stiffness import ToothModel
+from drivetrain_model.mesh_stiffness import FEM_BODY_COEFFICIENTS, ToothModel
 from drivetrain_model.tooth_fem import (FemSettings, ToothFEM, build_mesh, cantilever_tip_deflection,
                                         compare_with_pem, path_positions, rigid_motion_at,
                                         timoshenko_tip_deflection)
@@ -85,6 +85,14 @@ def test_the_healthy_tooth_is_within_five_percent_of_the_fem_at_the_eight_positi
     assert np.all(np.abs(difference) <= 0.05)
 
 
+def test_the_model_s_body_coefficients_are_the_fit_the_report_gives():
+    report = json.loads(BODY_REPORT.read_text())
+    assert {name: list(values) for name, values in FEM_BODY_COEFFICIENTS.coefficients.items()} == \
+        report["coefficients"]
+    assert list(FEM_BODY_COEFFICIENTS.hf_range) == report["hf_range"]
+    assert list(FEM_BODY_COEFFICIENTS.theta_range) == report["theta_range"]
+
+
 def test_the_refitted_body_term_follows_the_fem_of_a_gear_in_its_family():
     """One family gear (24 teeth, h_f 3.3) on the coarse mesh: what its FEM tooth on the ring adds to the PEM's
     cantilever against the fitted body formula gives the error the fit left there (docs/body_compliance.json,
@@ -100,6 +108,33 @@ def test_the_refitted_body_term_follows_the_fem_of_a_gear_in_its_family():
     print(f"body fit error, coarse: {np.round(100 * error, 2)} %, reported {np.round(100 * reported, 2)} %")
     np.testing.assert_allclose(error, reported, atol=0.01)
     assert np.all(np.abs(error) < report["definitions"]["beam"]["fit_max"] + 0.01)
+
+
+def test_contact_converges_on_a_crack_with_a_corner():
+    """TRF 3's crack turns at the centre line; its corner node has no one normal and takes no contact (a
+    horizontal constraint there once locked the tooth to the root at 0.2 mm and not at 0.1 mm, +35 %)."""
+    s = path_positions(PAIR, 8)[[0, 3, 6]]
+    fault = Fault(FaultType.ROOT_FRACTURE, 3)
+    levels = [compare_with_pem(PAIR, fault, s, replace(COARSE, tooth_element_size=size, crack_contact=True)).fem
+              for size in (0.4e-3, 0.2e-3)]
+    change = np.abs(levels[1] / levels[0] - 1)
+    print(f"TRF 3 with contact: stiffness change 0.4 -> 0.2 mm: {np.round(100 * change, 3)} %")
+    assert np.all(change < 0.01)
+
+
+def test_a_crack_pressed_shut_bears_on_its_other_face_and_an_opened_one_does_not():
+    """TRF 2 on the coarse mesh: a load on the wedge above the crack's mouth (position 1) presses it onto the
+    crack's other face, and with contact the tooth is stiffer; a load at the tip opens the crack, and contact
+    changes nothing there."""
+    s = path_positions(PAIR, 8)[[0, 7]]
+    fault = Fault(FaultType.ROOT_FRACTURE, 2)
+    touching = replace(COARSE, crack_contact=True)
+    open_slit = compare_with_pem(PAIR, fault, s, COARSE).fem
+    closed = compare_with_pem(PAIR, fault, s, touching).fem
+    per_width = 1.0 / PAIR.face_width / 1e9
+    print(f"TRF 2 open {np.round(open_slit * per_width, 2)}, contact {np.round(closed * per_width, 2)}")
+    assert closed[0] > 1.3 * open_slit[0]
+    assert closed[1] == pytest.approx(open_slit[1], rel=1e-6)
 
 
 @pytest.mark.parametrize("length", [0.10, 0.03])

@@ -93,7 +93,9 @@ CHANGES = """## What changed since the previous evaluation
 
 - The mesh stiffness: the gear-body term's coefficients are refitted on the project's FEM
   (docs/body_compliance.md), which takes the healthy pinion tooth from -2 to -10 % of the FEM to within 1 %
-  (docs/stiffness_fem.md) and raises the mean mesh stiffness by 6 % (446 to 472 MN/m); the detector is calibrated again
+  (docs/stiffness_fem.md) and raises the mean mesh stiffness by 6 % (446 to 472 MN/m), and a root crack's
+  sections lose its shadow above the crack's highest point (TRF 1 within 8 % of the FEM, was 13 % at the tip;
+  TRF 2 within 7 % at positions 5-8, was 20 %); the detector is calibrated again
   on the new signals (`make calibrate`) and the bags re-recorded. Every detection and typing figure is as
   before (false alarms 0.0 %, stage 1 0 %, TRF 4 / TIFF 2 typed 100 %). TFF 3 and TFF 4 are typed in every
   window as before, but their stage is now left undetermined in 99.7 % of the windows (76.9 % and 92.9 %

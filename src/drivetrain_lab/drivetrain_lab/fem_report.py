@@ -4,9 +4,10 @@ Usage: make fem-report, or python -m drivetrain_lab.fem_report [--out docs] [--s
 
 Runs the 2D FEM tooth (drivetrain_model.tooth_fem, the package's "fem" extra) for the healthy tooth and every
 stage of TRF, TFF and TIFF at 24 positions along the path of contact (the table uses the paper's eight of
-them), next to the PEM (drivetrain_model.mesh_stiffness). Also: a mesh-convergence study, the decomposition of the
-healthy difference (cantilever vs gear body), the plane-strain and root-fillet variants, the local contact part
-against the PEM's Hertz term, and the pair's single stiffness against ISO 6336. About 10 minutes on 2 cores.
+them), next to the PEM (drivetrain_model.mesh_stiffness). Also: the cracked stages again with their crack faces
+in contact, a mesh-convergence study, the decomposition of the healthy difference (cantilever vs gear body), the
+plane-strain and root-fillet variants, the local contact part against the PEM's Hertz term, and the pair's single
+stiffness against ISO 6336. About 16 minutes on 2 cores.
 """
 from __future__ import annotations
 
@@ -78,6 +79,14 @@ def largest_change(a, b) -> float:
     a, b = np.asarray(a), np.asarray(b)
     loaded = (a > 0) & (b > 0)
     return float(np.max(np.abs(b[loaded] / a[loaded] - 1.0)))
+
+
+def crack_contact(pair, settings: FemSettings, s: np.ndarray) -> dict:
+    """Every cracked stage's FEM stiffness at ``s`` with the crack faces in frictionless contact [N/(mm um)]."""
+    touching = replace(settings, crack_contact=True)
+    healthy = ToothFEM(pair.pinion, pair.material, Fault(), touching)
+    return {fault.abbreviation: per_width(compare_with_pem(pair, fault, s, touching, healthy).fem, pair).tolist()
+            for fault in progress(ALL_FAULTS[1:], "FEM with crack contact") if fault.abbreviation != "TRF 4"}
 
 
 def diagnostics(pair, settings: FemSettings, s: np.ndarray) -> dict:
@@ -321,6 +330,26 @@ def markdown(pair, data: dict) -> str:
         cells = " | ".join(f"{f_:.2f} / {p_:.2f}" for f_, p_ in zip(fem, pem))
         lines.append(f"| {fault.abbreviation} | {cells} |")
     lines += ["", "![both curves per stage](stiffness_fem.png)", ""]
+    if data.get("contact"):
+        lines += ["## Crack faces in contact", "",
+                  "The table above takes the cracks as open slits, as the PEM's sections do whatever the load does "
+                  "to a crack. A real crack that the load presses shut bears on its other face. The same FEM with "
+                  "frictionless contact between the faces (`FemSettings(crack_contact=True)`), and the PEM against "
+                  "it, (PEM - FEM) / FEM in %:", "",
+                  "| stage | " + " | ".join(f"pos {i + 1}" for i in range(8)) + " | max abs |", "|---|" + "---|" * 9]
+        for key, values in data["contact"].items():
+            fem = np.asarray(values)
+            pem = np.array(data["faults"][key]["pem"])[TABLE_INDEX]
+            open_fem = np.array(data["faults"][key]["fem"])[TABLE_INDEX]
+            cells, diffs = [], []
+            for f_, p_, o_ in zip(fem, pem, open_fem):
+                if f_ > 0 and p_ > 0:
+                    diffs.append(abs(p_ / f_ - 1))
+                    cells.append(f"{100 * (p_ / f_ - 1):+.1f} (FEM {f_:.2f}, open {o_:.2f})")
+                else:
+                    cells.append("0 / 0" if f_ == 0 and p_ == 0 else f"FEM {f_:.2f}, PEM {p_:.2f}")
+            lines.append(f"| {key} | " + " | ".join(cells) + f" | {100 * max(diffs, default=0):.1f} % |")
+        lines += ["", CONTACT, ""]
     d = data["diagnostics"]
     lines += ["## Where the healthy difference comes from", "",
               "Healthy tooth at the eight positions [N/(mm um)] unless noted:", "",
@@ -400,6 +429,20 @@ contact's pressure angle rather than onto the roll angle, which bends the curve 
 moving its mean much. The project keeps the paper's straight segment (the paper's Fig. 2)."""
 
 
+CONTACT = """Where contact matters, and what it says about the models. A load on the wedge of TRF 2 (positions
+1-4) pushes it onto the crack's other face: with contact the FEM there is 22-24 N/(mm um) instead of 15-19, and
+the PEM (its wedge hanging from the crack's top) is within 7 % of it at every position, where it was 14-60 %
+stiffer than the open slit. A load toward the tip opens a root crack, and contact changes nothing there (TRF 1-3
+at positions 4-8). TRF 3 changes little (+5 % at position 1, less elsewhere): its falling branch does not
+close, and the PEM stays +30 % at position 1, where the load runs past the crack tip. TFF 2's upper branch
+closes under a load on the ligament (positions 2-7: the FEM 2-58 % stiffer with contact), and the PEM's
+ligament alone is then up to 43 % soft (position 7); TFF 1's and TIFF 1's cracks close a little (under 5 %).
+So the open-slit FEM is the reference for the PEM as it is built (cracks that cut sections whatever the load
+does to them), and the contact FEM the better statement of a real crack: against it TRF 2 meets 10 % and
+TFF 2 misses its 20 % at position 7. A section rule for a crack pressed shut (it carries the compression
+across it, frictionless faces no shear along it) is not built."""
+
+
 CAUSES = """## Causes, and which model to trust where
 
 Read with the tables above (numbers from this run; positions 1-8 as in the tables).
@@ -415,18 +458,21 @@ Read with the tables above (numbers from this run; positions 1-8 as in the table
   tooth is short and deep (loads 5-18 mm above a 14 mm root); the FEM's check on a rectangular cantilever
   (within 0.5 % of Timoshenko) shows the elements are not the cause. So the split between cantilever and body
   is a matter of definition; the whole tooth on its ring, what the mesh stiffness uses, is not.
-- **TRF 1-3** (bound 10 %: missed by all three). The paper's limiting line (ref. [29]) made TRF 2-3 20-62 % too
-  soft in the single-pair zone. The project's effective sections (what the load reaches from above without
-  crossing the crack, 45 deg spreading below the tip, the wedge above the mouth hanging from the crack's highest
-  point; `RootCrackGeometry`) bring TRF 1 within 5 % at positions 1-4, but its crack costs too little stiffness
-  for loads toward the tip (+9 to +13 % at positions 6-8); the old healthy offset (-7 to -10 % there) had hidden
-  that, and TRF 1 read 3 % with Sainsot's body. TRF 2-3 stay within about 12 % at positions 4-7. Still missed:
-  contacts on the wedge or just above the crack tip (positions 1-3 of TRF 2, 1-2 of TRF 3), where the FEM is
-  26-60 % softer than the PEM, and TRF 2's tip (+20 %). There the load runs past the crack tip, whose stress
+- **TRF 1-3** (bound 10 %: TRF 1 met, TRF 2-3 missed). The paper's limiting line (ref. [29]) made TRF 2-3
+  20-62 % too soft in the single-pair zone. The project's effective sections (what the load reaches from above
+  without crossing the crack: the crack's shadow above its highest point and the spread back below its tip,
+  both at 45 deg; the wedge above the mouth hanging from the crack's highest point; `RootCrackGeometry`) bring
+  TRF 1 within 8 % everywhere and TRF 2 within 7 % at positions 5-8. Without the shadow (every section above
+  the crack whole) TRF 1 was 13 % and TRF 2 20 % stiffer than the FEM at the tip; the old healthy offset had
+  hidden TRF 1's (3 % with Sainsot's body). Still missed against the open-slit FEM: contacts on the wedge or
+  just above the crack tip (positions 1-4 of TRF 2: +14 to +60 %; positions 1-2 of TRF 3: +26, +37 %) and
+  TRF 3 at positions 5-6 (-12, -11 %). The wedge positions are the open slit's doing: the load presses the
+  wedge onto the crack's other face, which the open slit lets it pass through; with the faces in contact
+  ("Crack faces in contact" above) the FEM is 22-24 N/(mm um) there and the PEM within 7 % of it at every
+  position of TRF 2.
+  TRF 3 stays +30 % at position 1 with contact too: the load there runs past the crack tip, whose stress
   concentration adds a compliance no cross-section model has (fracture mechanics' crack compliance, from the
-  stress intensity factor: the missing piece of these models, not built); and the FEM's slits have no contact,
-  so where the load presses the crack faces together they pass through each other and the FEM is softer than a
-  real cracked tooth. Neither model is the truth there.
+  stress intensity factor, not built).
 - **TFF 1** (within 10 %): the paper's eqs. (11)-(12) keep one side of the stage-1 crack only (the ligament for
   a load below d_6, the part behind it for a load above); against the FEM that was -12 to -24 % at positions 5-8.
   The crack is interior and closed at both ends, so both sides carry: with the two strips bending each about its
@@ -543,6 +589,8 @@ def main():
                                        "fem": per_width(comparison.fem, pair).tolist(),
                                        "pem": per_width(comparison.pem, pair).tolist()}
         print(f"{fault.abbreviation}: done at {time.perf_counter() - start:.0f} s", flush=True)
+    data["contact"] = crack_contact(pair, settings, s[TABLE_INDEX])
+    print(f"crack contact: done at {time.perf_counter() - start:.0f} s", flush=True)
     data["convergence"] = convergence(pair, settings, s[TABLE_INDEX])
     print(f"convergence: done at {time.perf_counter() - start:.0f} s", flush=True)
     data["diagnostics"] = diagnostics(pair, settings, s[TABLE_INDEX])

@@ -205,16 +205,18 @@ EXPLANATIONS: dict[str, dict[str, str]] = {
         **_same(BOUNDARY, "x.MeshGeometry.contact_position#24"),
         "x.ToothProfile.__init__#14": "equivalent: the root circle equals the base circle only for a non-integer "
                                       "tooth count (about 41.9 at 20 deg)",
+        "x.ToothProfile.__init__#27": "equivalent: the root circle equals the base circle only for a non-integer "
+                                      "tooth count (about 41.9 at 20 deg)",
         **_same("equivalent: the straight segment's start point (x = 0, R_b sin alpha_2) has the half thickness the "
                 "involute starts with, and interpolation holds the end value outside the table, so prepending it "
-                "or not changes no section", "x.ToothProfile.__init__#38", "x.ToothProfile.__init__#39"),
+                "or not changes no section", "x.ToothProfile.__init__#43"),
     },
     "faults": {
         **_same(BOUNDARY, "x__interior_fatigue_cases#4", "x__interior_fatigue_cases#5", "x__interior_fatigue_cases#6",
                 "x__interior_fatigue_cases#19", "x__interior_fatigue_cases#22", "x_flank_fracture_points#77",
                 "x__solve_crossing#5", "x__solve_crossing#20"),
         **_same("equivalent: at f = 0.5 both branches give the same crack tip (y = 0, x = h0 / tan(angle)) and "
-                "the falling branch's rule spans nothing", "x__root_fracture_cases#35", "x__root_fracture_cases#76"),
+                "the falling branch's rule spans nothing", "x__root_fracture_cases#35", "x__root_fracture_cases#87"),
         "x__solve_crossing#13": "equivalent: 60 bisections of an 18 mm bracket already resolve below the float "
                                 "spacing of the result",
         **_same("equivalent: a quotient has the sign of the product", "x__solve_crossing#4", "x__solve_crossing#18"),

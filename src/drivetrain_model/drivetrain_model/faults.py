@@ -100,10 +100,13 @@ class RootCrackGeometry:
     that whole path. Stage 4 is the broken tooth.
 
     Effective sections (``_root_fracture_cases``): a section keeps the material the load can reach from above
-    without crossing the crack. Above the crack's highest point every section is whole. Below the crack tip the
-    stress spreads back into the material beside the crack at ``spread_angle`` to the centre line, up to the
-    crack's own face; at 45 deg, the crack's angle, the sections below a crack that has not yet passed the centre
-    line are cut by the crack only. The piece between the crack and the loaded flank (the wedge above the
+    without crossing the crack. The load's stress flows around the crack's highest point: above it, the
+    material between the loaded flank and a line rising from that point at ``spread_angle`` to the centre line
+    lies in the crack's shadow and carries nothing; below the crack tip the stress spreads back into the
+    material beside the crack at the same angle, up to the crack's own face (at 45 deg, the crack's angle, the
+    sections below a crack that has not yet passed the centre line are cut by the crack only). Without the
+    shadow (every section above the crack whole) TRF 1 and TRF 2 were 13 and 20 % stiffer than the FEM at the
+    tip. The piece between the crack and the loaded flank (the wedge above the
     crack's mouth) carries nothing down; a contact on it loads it as a cantilever hanging from the crack's
     highest point. The paper's ref. [29] (the limiting line of Chen and Shao, ref. [6]) instead removes
     everything beyond the crack tip from every section below the crack's highest point; against the FEM that
@@ -112,7 +115,7 @@ class RootCrackGeometry:
 
     angle: float = math.radians(45.0)  # [rad]
     path_fractions: tuple[float, float, float] = (0.25, 0.5, 0.75)  # stages 1-3 [-]; stage 4 is 1
-    spread_angle: float = math.radians(45.0)  # [rad] stress spreading below the crack tip, to the centre line
+    spread_angle: float = math.radians(45.0)  # [rad] stress spreading around the crack, to the centre line
 
     def __post_init__(self):
         if not (0.0 < self.angle < math.pi / 2 and 0.0 < self.spread_angle < math.pi / 2):
@@ -252,9 +255,15 @@ def _root_fracture_cases(fault: Fault, profile: ToothProfile, tip: float) -> lis
     def below_tip(x, h):  # from the unloaded flank to where the spread from the tip or the crack face stops it
         return h + np.minimum(np.minimum(crack_face(x), y_tip + (x_tip - x) * spread), h)
 
+    y_peak = h0 - x_peak * slope
+
+    def shadowed(x, h):  # from the unloaded flank to the shadow's edge, rising from the crack's highest point
+        return h + np.minimum(y_peak + (x - x_peak) * spread, h)
+
     rules = [SectionRule(0.0, x_tip, below_tip)]
     if f > 0.5:  # beside the falling branch: from the unloaded flank to that branch
         rules.append(SectionRule(x_tip, x_peak, lambda x, h: h + (x * slope - h0)))
+    rules.append(SectionRule(x_peak, tip, shadowed))
     wedge = HangingPiece(x_peak, lambda x, h: h - crack_face(x), lambda x, h: 0.5 * (h + crack_face(x)))
     name = f"TRF {fault.stage}"
     return [MeshingCase(0.0, x_peak, tuple(rules), name + ": on the wedge above the crack", hanging=wedge),

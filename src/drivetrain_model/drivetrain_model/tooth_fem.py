@@ -12,7 +12,9 @@ crack geometry dataclasses of ``faults``. From them it builds a 2D body:
 - an optional root fillet (a circular arc tangent to the straight segment and the root circle). The potential
   energy method has a sharp corner there; ``fillet_radius = 0`` reproduces that outline exactly;
 - cracks as slits: the crack curves are embedded in the mesh and their nodes duplicated so that the two faces
-  do not bond (crack tips stay joined); a piece a crack cuts off from the bore is removed;
+  do not bond (crack tips stay joined); a piece a crack cuts off from the bore is removed; optionally
+  (``crack_contact``) the faces are in frictionless contact: node pairs across a slit may not pass through
+  each other along its normal (an active set of Lagrange multipliers, a pair released where it would pull);
 - plane stress by default: the cantilever terms of the potential-energy model (E for bending and axial
   compression, G for shear) are the plane-stress beam, so the comparison tests the beam idealisation and not
   the constitutive assumption. Plane strain (a wide face, 1/(1 - nu^2) stiffer in bending) is available.
@@ -36,7 +38,7 @@ the tooth's own (x, h) of the potential-energy model map to (X, Y) = (h, x + R_r
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -71,6 +73,10 @@ class FemSettings:
     # "root": the tooth alone clamped along its root chord, the PEM's cantilever without the body term
     support: str = "bore"
     flank_points: int = 80  # points of the spline through each involute flank
+    # frictionless contact between the faces of a slit: a face pressed onto the other bears on it instead of
+    # passing through it. Off for the comparison with the PEM, whose sections treat a crack as open whatever
+    # the load does to it; the report shows what contact changes.
+    crack_contact: bool = False
 
     def __post_init__(self):
         if self.plane not in ("stress", "strain"):
@@ -181,6 +187,9 @@ class ToothMesh:
     fixed_nodes: np.ndarray  # node indices on the support (the bore, or the root chord)
     opened_nodes: int  # node copies made to open the slits
     removed_triangles: int  # triangles of pieces that a crack cut off
+    # (k, 2) node pairs that sit on the two faces of a slit, the first's face on the side its normal points to
+    slit_pairs: np.ndarray = field(default_factory=lambda: np.zeros((0, 2), dtype=np.int64))
+    slit_normals: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))  # (k, 2) unit normals
 
 
 def _outline(occ, profile: ToothProfile, settings: FemSettings) -> int:
@@ -310,8 +319,10 @@ def build_mesh(gear: GearParameters, fault: Fault = Fault(), settings: FemSettin
     finally:
         gmsh.finalize()
     meshed_nodes = points.shape[1]
+    copies = np.zeros(0, dtype=np.int64)
     if crack_edges:
-        points, triangles = _open_slits(points, triangles, np.vstack(crack_edges))
+        crack_edges = np.vstack(crack_edges)
+        points, triangles, copies = _open_slits(points, triangles, crack_edges)
     if settings.support == "bore":
         fixed = np.flatnonzero(np.abs(np.hypot(points[0], points[1]) - gear.bore_radius) < 1e-6 * gear.bore_radius)
     else:
@@ -321,13 +332,44 @@ def build_mesh(gear: GearParameters, fault: Fault = Fault(), settings: FemSettin
     renumber = np.full(points.shape[1], -1, dtype=np.int64)
     renumber[used] = np.arange(used.shape[0])
     fixed = fixed[renumber[fixed] >= 0]
+    pairs, normals = (_slit_pairs(points, triangles, crack_edges, copies, meshed_nodes, renumber) if copies.size
+                      else (np.zeros((0, 2), dtype=np.int64), np.zeros((0, 2))))
     return ToothMesh(np.ascontiguousarray(points[:, used]), np.ascontiguousarray(renumber[triangles].T),
                      renumber[fixed], points.shape[1] - meshed_nodes,
-                     removed)
+                     removed, pairs, normals)
+
+
+CORNER_COSINE = math.cos(math.radians(20.0))  # crack edges meeting at a node turn by more than this: a corner
+
+
+def _slit_pairs(points, triangles, crack_edges, copies, meshed_nodes, renumber):
+    """Each node copy a slit made, paired with the node it was copied from (both kept), and the slit's normal
+    there, pointing into the original node's face. The normal is that of the crack edges at the node. A node
+    copied more than once (where cracks meet) is left out: which of its faces lie across from each other is
+    not one normal's business; nor is a corner, where two branches of a crack meet."""
+    pairs, normals = [], []
+    copied = np.bincount(copies, minlength=meshed_nodes)
+    for i, original in enumerate(copies):
+        copy = meshed_nodes + i
+        if copied[original] > 1 or renumber[original] < 0 or renumber[copy] < 0:
+            continue  # a junction, or one face belongs to a piece that was removed
+        edges = crack_edges[(crack_edges == original).any(axis=1)]
+        steps = [(points[:, b] - points[:, a]) / np.linalg.norm(points[:, b] - points[:, a]) for a, b in edges]
+        if any(abs(u @ v) < CORNER_COSINE for u in steps for v in steps):
+            continue  # a corner of the crack (where two branches meet): its faces have no one normal
+        tangent = np.zeros(2)
+        for step in steps:
+            tangent += step if step @ tangent >= 0 else -step
+        normal = np.array([-tangent[1], tangent[0]]) / np.linalg.norm(tangent)
+        side = points[:, triangles[(triangles == original).any(axis=1)]].mean(axis=(1, 2)) - points[:, original]
+        pairs.append((renumber[original], renumber[copy]))
+        normals.append(normal if normal @ side > 0 else -normal)
+    return np.array(pairs, dtype=np.int64).reshape(-1, 2), np.array(normals).reshape(-1, 2)
 
 
 def _open_slits(points: np.ndarray, triangles: np.ndarray, crack_edges: np.ndarray):
-    """Duplicate crack nodes so that the triangles on the two faces of a slit no longer share them.
+    """Duplicate crack nodes so that the triangles on the two faces of a slit no longer share them; also the
+    node each copy was made from (new node n_old + i copies the i-th).
 
     Around every crack node, the triangles that touch it are grouped by adjacency across edges that are not
     crack edges; each group after the first gets its own copy of the node. A crack tip keeps one group (the
@@ -342,6 +384,7 @@ def _open_slits(points: np.ndarray, triangles: np.ndarray, crack_edges: np.ndarr
                 incident[v].append(t)
     new_points = [points]
     next_node = points.shape[1]
+    copied_from = []
     triangles = triangles.copy()
     for v, star in incident.items():
         parent = {t: t for t in star}
@@ -365,10 +408,11 @@ def _open_slits(points: np.ndarray, triangles: np.ndarray, crack_edges: np.ndarr
             groups.setdefault(find(t), []).append(t)
         for members in list(groups.values())[1:]:
             new_points.append(points[:, [v]])
+            copied_from.append(v)
             for t in members:
                 triangles[t][triangles[t] == v] = next_node
             next_node += 1
-    return np.hstack(new_points), triangles
+    return np.hstack(new_points), triangles, np.array(copied_from, dtype=np.int64)
 
 
 def _keep_attached(n_nodes: int, triangles: np.ndarray, fixed: np.ndarray) -> tuple[np.ndarray, int]:
@@ -406,6 +450,17 @@ class ToothFEM:
             raise RuntimeError("no mesh facet lies on the support: the tooth would float")
         self.free = np.setdiff1d(np.arange(self.basis.N), fixed)
         self._lu = splu(stiffness[self.free][:, self.free].tocsc())
+        self._contact_rows = None  # B: row r gives the penetration (u_b - u_a) . n of slit pair r
+        pairs, normals = self.mesh_data.slit_pairs, self.mesh_data.slit_normals
+        if settings.crack_contact and len(pairs):
+            dofs = self.basis.nodal_dofs
+            columns = np.column_stack([dofs[0, pairs[:, 1]], dofs[1, pairs[:, 1]],
+                                       dofs[0, pairs[:, 0]], dofs[1, pairs[:, 0]]]).ravel()
+            values = np.column_stack([normals, -normals]).ravel()
+            rows = np.repeat(np.arange(len(pairs)), 4)
+            self._contact_rows = coo_matrix((values, (rows, columns)), shape=(len(pairs), self.basis.N)
+                                            ).tocsr()[:, self.free]
+            self._influence: dict[int, np.ndarray] = {}  # pair -> K^-1 B_r^T, computed when a pair first closes
         ends = self.mesh.p[:, self.mesh.facets[:, boundary]]  # (2, 2, nf)
         self._boundary = boundary
         self._facet_mid = ends.mean(axis=1)
@@ -461,6 +516,9 @@ class ToothFEM:
         rhs = np.column_stack([f[self.free] for f in loads])
         solution = np.zeros((self.basis.N, len(cols)))
         solution[self.free] = self._lu.solve(rhs)
+        if self._contact_rows is not None:
+            for j in range(len(cols)):
+                solution[self.free, j] = self._in_contact(solution[self.free, j])
         for j, (i, (a, contact, direction)) in enumerate(zip(cols, probes)):
             patch[i] = float(loads[j] @ solution[:, j])
             if self.fault != Fault():
@@ -469,6 +527,31 @@ class ToothFEM:
             values = (self.basis.probes(points) @ solution[:, j]).reshape(2, -1)
             section[i] = float(rigid_motion_at(points, values, contact) @ direction)
         return patch, section
+
+    def _in_contact(self, free_solution: np.ndarray) -> np.ndarray:
+        """The solution with the slit faces in frictionless contact (an active set of node pairs held together
+        along the slit's normal by Lagrange multipliers; a pair that would pull is released)."""
+        rows = self._contact_rows
+        tolerance = 1e-9 * float(np.abs(free_solution).max())
+        active = np.flatnonzero(rows @ free_solution > tolerance)
+        solution = free_solution
+        for _ in range(100):
+            if active.size == 0:
+                return free_solution
+            missing = [r for r in active if r not in self._influence]
+            if missing:
+                computed = self._lu.solve(rows[missing].T.toarray())
+                self._influence.update(zip(missing, computed.T))
+            influence = np.column_stack([self._influence[r] for r in active])
+            pressure = np.linalg.solve(rows[active] @ influence, rows[active] @ free_solution)
+            solution = free_solution - influence @ pressure
+            pulling = pressure < 0
+            entering = rows @ solution > tolerance
+            entering[active] = False
+            if not pulling.any() and not entering.any():
+                return solution
+            active = np.union1d(active[~pulling], np.flatnonzero(entering))
+        raise RuntimeError("the crack faces' contact did not settle in 100 active-set steps")
 
     def _patch_facets(self, contact: np.ndarray, direction: np.ndarray) -> np.ndarray:
         """Boundary facets of the loaded flank that reach into the load patch around the contact point."""
