@@ -450,7 +450,8 @@ Read with the tables above (numbers from this run; positions 1-8 as in the table
 - **The healthy tooth** now follows the FEM within 1 % at every position. The offset it had (-2 to -10 %,
   the row with Sainsot's coefficients in the diagnostics table) was the body term: Sainsot's polynomial (the
   paper's eq. 8) puts up to 13 % more compliance in the body than this FEM near the tip, where the body carries
-  more than half of the tooth's compliance, and -14 to +38 % across other gear proportions. Its coefficients
+  more than half of the tooth's compliance, and is off by up to 51 % across other gear proportions (most on
+  thin rims). Its coefficients
   are refitted on the FEM of 35 other gears (docs/body_compliance.md; this pair is not among them, so the
   agreement here is a check, not the fit). The refitted body is what the FEM tooth on its ring adds to the
   PEM's own cantilever. The cantilever alone, against the FEM tooth clamped on its root chord, still reads
