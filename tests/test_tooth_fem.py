@@ -111,8 +111,9 @@ def test_the_refitted_body_term_follows_the_fem_of_a_gear_in_its_family():
 
 
 def test_contact_converges_on_a_crack_with_a_corner():
-    """TRF 3's crack turns at the centre line; its corner node has no one normal and takes no contact (a
-    horizontal constraint there once locked the tooth to the root at 0.2 mm and not at 0.1 mm, +35 %)."""
+    """TRF 3's crack turns at the centre line. Its corner node has no one normal and takes no contact: a
+    constraint there along any one direction locks the tooth to the root wherever the corner is a mesh node
+    (33-60 % stiffer at 0.2 mm, where it is one, than at 0.1 and 0.4 mm, where it is not)."""
     s = path_positions(PAIR, 8)[[0, 3, 6]]
     fault = Fault(FaultType.ROOT_FRACTURE, 3)
     levels = [compare_with_pem(PAIR, fault, s, replace(COARSE, tooth_element_size=size, crack_contact=True)).fem
