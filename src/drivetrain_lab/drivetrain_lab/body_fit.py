@@ -28,7 +28,8 @@ from scipy.optimize import least_squares
 from drivetrain_model.description import load as load_description
 from drivetrain_model.faults import Fault
 from drivetrain_model.geometry import GearParameters, Material, ToothProfile
-from drivetrain_model.mesh_stiffness import SAINSOT_BODY_COEFFICIENTS, BodyTable, ToothModel, body_ratio
+from drivetrain_model.mesh_stiffness import (SAINSOT_BODY_COEFFICIENTS, BodyTable, ToothModel, body_compliance,
+                                             body_ratio)
 from drivetrain_model.tooth_fem import FemSettings, ToothFEM
 
 FAMILY_TEETH = (15, 18, 24, 32, 45, 65, 90)
@@ -58,14 +59,14 @@ def family_gear(teeth: int, rim_ratio: float) -> GearParameters:
 
 def fem_body(teeth: int, material: Material = Material()) -> list[dict]:
     """FEM body compliances [m per N/m] of one tooth number at every rim ratio of the family."""
-    alpha = contact_angles(family_gear(teeth, FAMILY_RIM_RATIOS[0]))
-    clamped = ToothFEM(family_gear(teeth, FAMILY_RIM_RATIOS[0]), material, Fault(), FemSettings(support="root")
-                       ).solve(alpha)[1]
+    tooth = family_gear(teeth, FAMILY_RIM_RATIOS[0])  # the tooth alone does not depend on the rim
+    alpha = contact_angles(tooth)
+    clamped = ToothFEM(tooth, material, Fault(), FemSettings(support="root")).solve(alpha)[1]
     rows = []
     for rim_ratio in FAMILY_RIM_RATIOS:
         bore = ToothFEM(family_gear(teeth, rim_ratio), material, Fault(), FemSettings()).solve(alpha)[1]
-        rows.append({"teeth": teeth, "rim_ratio": rim_ratio, "alpha": alpha.tolist(),
-                     "body": (bore - clamped).tolist(), "bore": bore.tolist(), "clamped": clamped.tolist()})
+        rows.append({"teeth": teeth, "rim_ratio": rim_ratio, "alpha": alpha.tolist(), "bore": bore.tolist(),
+                     "clamped": clamped.tolist()})
     return rows
 
 
@@ -83,26 +84,24 @@ def pem_cantilever(gear: GearParameters, alpha: np.ndarray, material: Material) 
 
 
 def _design(rows: list[dict], material: Material, definition: str):
-    """(h_f, theta_f, u_f/s_f, tan^2 alpha, E body / cos^2 alpha) over every contact of ``rows``."""
+    """(h_f, theta_f, u_f/s_f, alpha_1, the FEM's body compliance) over every contact of ``rows``."""
     columns = []
     for row in rows:
         gear = family_gear(row["teeth"], row["rim_ratio"])
         profile = ToothProfile(gear)
         alpha = np.asarray(row["alpha"])
         rest = (pem_cantilever(gear, alpha, material) if definition == "beam" else np.asarray(row["clamped"]))
-        target = (np.asarray(row["bore"]) - rest) * material.youngs_modulus / np.cos(alpha) ** 2
         columns.append(np.vstack([np.full(alpha.shape, row["rim_ratio"]), np.full(alpha.shape, profile.alpha3),
-                                  body_ratio(profile, alpha), np.tan(alpha) ** 2, target]))
+                                  body_ratio(profile, alpha), alpha, np.asarray(row["bore"]) - rest]))
     return np.hstack(columns)
 
 
-def _relative_error(table: BodyTable, design: np.ndarray) -> np.ndarray:
-    hf, theta, ratio, tan2, target = design
-    k = table.at(hf, theta)
-    return (k["L"] * ratio ** 2 + k["M"] * ratio + k["P"] * (1.0 + k["Q"] * tan2)) / target - 1.0
+def _relative_error(table: BodyTable, design: np.ndarray, material: Material) -> np.ndarray:
+    hf, theta, ratio, alpha, fem = design
+    return body_compliance(table.at(hf, theta), ratio, alpha, material.youngs_modulus) / fem - 1.0
 
 
-def fit(design: np.ndarray) -> BodyTable:
+def fit(design: np.ndarray, material: Material) -> BodyTable:
     """The 24 coefficients by least squares on the relative error, started from Sainsot's."""
     names = "LMPQ"
 
@@ -112,7 +111,7 @@ def fit(design: np.ndarray) -> BodyTable:
                          theta_range=(float(design[1].min()), float(design[1].max())))
 
     start = np.concatenate([SAINSOT_BODY_COEFFICIENTS.coefficients[n] for n in names])
-    solution = least_squares(lambda x: _relative_error(table_of(x), design), start, x_scale="jac")
+    solution = least_squares(lambda x: _relative_error(table_of(x), design, material), start, x_scale="jac")
     return table_of(solution.x)
 
 
@@ -248,9 +247,10 @@ def main():
     tables = {"sainsot": SAINSOT_BODY_COEFFICIENTS}
     for definition in DEFINITIONS:
         design = _design(rows, material, definition)
-        table = fit(design)
+        table = fit(design, material)
         tables[definition] = table
-        sainsot_error, fit_error = _relative_error(SAINSOT_BODY_COEFFICIENTS, design), _relative_error(table, design)
+        sainsot_error = _relative_error(SAINSOT_BODY_COEFFICIENTS, design, material)
+        fit_error = _relative_error(table, design, material)
         data["definitions"][definition] = {
             "coefficients": {n: list(v) for n, v in table.coefficients.items()},
             "fit_max": float(np.abs(fit_error).max()), "fit_rms": float(np.sqrt(np.mean(fit_error ** 2))),

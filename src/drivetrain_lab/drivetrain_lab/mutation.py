@@ -225,7 +225,7 @@ EXPLANATIONS: dict[str, dict[str, str]] = {
         **_same(FLOAT_INPUT, "x.PairStiffnessModel.stiffness#4", "x.PairStiffnessModel.stiffness#6",
                 "x.ToothModel.compliance#3", "x.ToothModel.compliance#5"),
         **_same(BOUNDARY, "x_body_coefficients#7", "x_body_coefficients#8", "x_body_coefficients#11",
-                "x_body_coefficients#12", "x.ToothModel.compliance#27"),
+                "x_body_coefficients#12", "x.ToothModel.compliance#26"),
         **_same("equivalent: the warning's stack level only changes which caller line it names",
                 "x_body_coefficients#19", "x_body_coefficients#20"),
         "x_iso6336_single_stiffness#16": "equivalent: a relative change of 1e-9 in a sanity anchor",
@@ -244,10 +244,10 @@ EXPLANATIONS: dict[str, dict[str, str]] = {
                                     "2 h_x) does not depend on x",
         **_same(FLOAT_INPUT, "x_hanging_compliances#3", "x_hanging_compliances#5"),
         **_same("equivalent: the case index is already within [0, cases - 1] (contacts lie at d >= 0 and "
-                "searchsorted returns at most the number of cases)", "x.ToothModel.compliance#16",
-                "x.ToothModel.compliance#17", "x.ToothModel.compliance#32"),
+                "searchsorted returns at most the number of cases)", "x.ToothModel.compliance#15",
+                "x.ToothModel.compliance#16", "x.ToothModel.compliance#31"),
         **_same("equivalent: a float mask of ones and zeros selects as the boolean one does",
-                "x.ToothModel.compliance#40", "x.ToothModel.compliance#42", "x.ToothModel.compliance#50"),
+                "x.ToothModel.compliance#39", "x.ToothModel.compliance#41", "x.ToothModel.compliance#49"),
     },
     "description": {
         "x__value#41": "equivalent: the items of a described tuple are numbers, which take no base value",

@@ -69,6 +69,13 @@ def body_coefficients(gear: GearParameters, root_half_angle: float,
     return table.at(hf, theta)
 
 
+def body_compliance(k: dict, ratio, alpha1, youngs_modulus: float):
+    """Eq. (7) per unit face width [m/N * m]: the body's deflection under a unit load at load angle ``alpha1``,
+    for coefficients ``k`` (L*, M*, P*, Q*) and u_f / s_f ``ratio``."""
+    return np.cos(alpha1) ** 2 / youngs_modulus * (k["L"] * ratio ** 2 + k["M"] * ratio
+                                                   + k["P"] * (1.0 + k["Q"] * np.tan(alpha1) ** 2))
+
+
 def body_ratio(profile: ToothProfile, alpha1):
     """u_f / s_f of eq. (7): the height of the point where the line of action meets the centre line above the
     root circle, over the root thickness."""
@@ -141,7 +148,7 @@ class ToothModel:
         E, G = self.youngs_modulus, self.shear_modulus
         d = self.profile.x_of_alpha(alpha1)
         h = self.profile.h_of_alpha(alpha1)
-        c, s = np.cos(alpha1), np.sin(alpha1)
+        s = np.sin(alpha1)
         case_index = np.clip(np.searchsorted(self._case_starts, d, side="right") - 1, 0, len(self.cases) - 1)
         bending = np.zeros_like(d)
         shear = np.zeros_like(d)
@@ -163,9 +170,7 @@ class ToothModel:
                                         piece_centre, E, G)
             bending[sel], shear[sel] = below[0] + piece[0], below[1] + piece[1]
         axial = s ** 2 / E * np.interp(d, self.edges, self._axial)
-        ratio = body_ratio(self.profile, alpha1)
-        k = self._body
-        body = c ** 2 / E * (k["L"] * ratio ** 2 + k["M"] * ratio + k["P"] * (1.0 + k["Q"] * np.tan(alpha1) ** 2))
+        body = body_compliance(self._body, body_ratio(self.profile, alpha1), alpha1, E)
         return ToothCompliance(bending, shear, axial, body, carries)
 
 

@@ -38,7 +38,7 @@ the tooth's own (x, h) of the potential-energy model map to (X, Y) = (h, x + R_r
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -188,8 +188,8 @@ class ToothMesh:
     opened_nodes: int  # node copies made to open the slits
     removed_triangles: int  # triangles of pieces that a crack cut off
     # (k, 2) node pairs that sit on the two faces of a slit, the first's face on the side its normal points to
-    slit_pairs: np.ndarray = field(default_factory=lambda: np.zeros((0, 2), dtype=np.int64))
-    slit_normals: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))  # (k, 2) unit normals
+    slit_pairs: np.ndarray
+    slit_normals: np.ndarray  # (k, 2) unit normals
 
 
 def _outline(occ, profile: ToothProfile, settings: FemSettings) -> int:
@@ -332,8 +332,7 @@ def build_mesh(gear: GearParameters, fault: Fault = Fault(), settings: FemSettin
     renumber = np.full(points.shape[1], -1, dtype=np.int64)
     renumber[used] = np.arange(used.shape[0])
     fixed = fixed[renumber[fixed] >= 0]
-    pairs, normals = (_slit_pairs(points, triangles, crack_edges, copies, meshed_nodes, renumber) if copies.size
-                      else (np.zeros((0, 2), dtype=np.int64), np.zeros((0, 2))))
+    pairs, normals = _slit_pairs(points, triangles, crack_edges, copies, meshed_nodes, renumber)
     return ToothMesh(np.ascontiguousarray(points[:, used]), np.ascontiguousarray(renumber[triangles].T),
                      renumber[fixed], points.shape[1] - meshed_nodes,
                      removed, pairs, normals)
@@ -534,7 +533,6 @@ class ToothFEM:
         rows = self._contact_rows
         tolerance = 1e-9 * float(np.abs(free_solution).max())
         active = np.flatnonzero(rows @ free_solution > tolerance)
-        solution = free_solution
         for _ in range(100):
             if active.size == 0:
                 return free_solution
