@@ -159,7 +159,7 @@ def write_report(results: dict) -> None:
               "detector's `machine` (`test_machines.py` reads every preset with it).", ""]
     for key in [t.key for t in TARGETS if t.key in results]:
         r = results[key]
-        survivors = [n for n, s in r["mutants"].items() if s != "killed"]
+        survivors = sorted((n for n, s in r["mutants"].items() if s != "killed"), key=mutant_order)
         # mutant numbers shift when a function changes: a reason that names no survivor may have been
         # written for another mutant, and one that does may now sit on the wrong one; both want a look
         stale = sorted(set(EXPLANATIONS.get(key.rsplit(".", 1)[1], {})) - {short_name(n) for n in survivors})
@@ -175,6 +175,13 @@ def write_report(results: dict) -> None:
             lines.append(f"- `{short}` ({r['mutants'][name]}): `{change}` — {reason or 'not yet killed'}")
         lines.append("")
     REPORT.write_text("\n".join(lines) + "\n")
+
+
+def mutant_order(mutant: str) -> tuple[str, int]:
+    """(function, mutant number): the report lists a module's survivors in this order, whatever order mutmut
+    listed them in."""
+    function, _, number = mutant.rpartition("__mutmut_")
+    return function, int(number) if number.isdigit() else -1
 
 
 def short_name(mutant: str) -> str:
