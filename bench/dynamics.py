@@ -1,7 +1,8 @@
 """Speed of the coupled PWM-resolved drivetrain model (inverter + motor + 6-DOF gear pair).
 
 Prints:
-  real_time_factor: simulated seconds per wall second, after JIT compilation, one core (numba is serial here)
+  real_time_factor: simulated seconds per wall second, after JIT compilation, one core (numba is serial here),
+                    the median of five 1 s runs
   ns_per_step: wall time of one coupled integration step (inverter + motor + gear pair, RK4) [ns]
   speedup_vs_scipy: wall time of scipy.integrate.solve_ivp (RK45) on the same equations over the same 20 ms,
                     divided by the numba kernel's; the two trajectories are checked to agree first
@@ -39,11 +40,16 @@ def steady_drivetrain() -> CoupledDrivetrain:
     return drive
 
 
-def real_time_factor(drive: CoupledDrivetrain, seconds: float = 3.0) -> float:
+def real_time_factor(drive: CoupledDrivetrain, seconds: float = 1.0, runs: int = 5) -> float:
+    """The median over ``runs`` consecutive runs of ``seconds`` each: this machine is a VM whose neighbours
+    slow single runs by up to a fifth."""
     steps = int(seconds * CONFIG.integration_rate)
-    start = time.perf_counter()
-    drive.advance(steps)
-    return seconds / (time.perf_counter() - start)
+    factors = []
+    for _ in range(runs):
+        start = time.perf_counter()
+        drive.advance(steps)
+        factors.append(seconds / (time.perf_counter() - start))
+    return statistics.median(factors)
 
 
 def scipy_reference(drive: CoupledDrivetrain, steps: int):

@@ -12,12 +12,13 @@ from drivetrain_model.gear_dynamics import (COUPLED, G_CB, G_CM, G_COS, G_J2, G_
                                             OUTPUT_SIZE, STATE_SIZE, TH1, TH2, VX1, VX2, VY1, VY2, W1, W2, X1, X2, Y1,
                                             Y2,
                                             drivetrain_block, gear_derivatives, gear_parameter_array,
-                                            mesh_stiffness_at)
+                                            mesh_stiffness_at, table_position)
 from drivetrain_model.induction_motor import (S_FREQ, S_TARGET, S_THETA, MotorModel, ShaftMeasurement, block_mean,
                                               check_supply_frequency, motor_array, motor_block, motor_derivatives,
                                               motor_torque)
-from drivetrain_model.inverter import (SupplyProfile, _fraction_positive, _leg_high_time, advance_supply, carrier,
-                                       inverter_array, phase_peak, phase_peak_voltage, step_voltage)
+from drivetrain_model.inverter import (_SERIES_LIMIT, SupplyProfile, _carrier_points, _fraction_positive,
+                                       _leg_high_time, _rotation, advance_supply, carrier, inverter_array, phase_peak,
+                                       phase_peak_voltage, step_voltage)
 from drivetrain_model.parameters import DrivetrainConfig, InverterParameters, MotorParameters
 
 MOTOR = MotorParameters()
@@ -90,8 +91,16 @@ def brute_high_time(r0, r1, t0, t1, points=200001):
                                         (470.0, 490.0, 7.95e-4)])
 def test_a_leg_s_time_above_the_carrier_matches_fine_sampling(r0, r1, t0):
     dt = 1e-5  # one step, across a carrier vertex or not
-    assert _leg_high_time(r0, r1, t0, t0 + dt, pwm()) == pytest.approx(brute_high_time(r0, r1, t0, t0 + dt),
-                                                                    abs=2e-10)
+    points = _carrier_points(t0, t0 + dt, pwm())
+    assert _leg_high_time(r0, r1, t0, t0 + dt, points) == pytest.approx(brute_high_time(r0, r1, t0, t0 + dt),
+                                                                     abs=2e-10)
+
+
+@pytest.mark.parametrize("phi", [0.0, 1e-9, 3.77e-3, 0.05, _SERIES_LIMIT])
+def test_the_reference_s_rotation_per_step_is_libm_s_sine_and_cosine(phi):
+    sine, cosine = _rotation(phi)
+    assert sine == pytest.approx(math.sin(phi), rel=4e-16, abs=0.0)
+    assert cosine == pytest.approx(math.cos(phi), rel=4e-16, abs=0.0)
 
 
 def brute_step_voltage(t, dt, theta, frequency, points=20001):
@@ -242,6 +251,21 @@ def test_the_mesh_stiffness_is_interpolated_periodically_by_pinion_angle():
     assert mesh_stiffness_at(table, 7 * math.pi / 4) == pytest.approx(3.0)  # between 5 and 1
     assert mesh_stiffness_at(table, -math.pi / 4) == pytest.approx(3.0)
     assert mesh_stiffness_at(table, 2 * math.pi + math.pi / 2) == pytest.approx(3.0)
+
+
+@pytest.mark.parametrize("revolutions", [1, 7, 1000, 123456, -3])
+def test_the_lookup_lands_on_the_grid_at_whole_revolutions_far_from_zero(revolutions):
+    # the grid position is found by floors and a product by 1 / n: at and beside whole revolutions it must
+    # still fall inside the table, on the right point
+    n = 7200
+    step = 2.0 * math.pi / n
+    tolerance = 1e-9 * max(1, abs(revolutions))  # the angle's own rounding, in grid steps
+    for offset, (i, j, fraction) in ((-0.5 * step, (n - 1, 0, 0.5)), (0.25 * step, (0, 1, 0.25))):
+        got = table_position(n, 2.0 * math.pi * revolutions + offset)
+        assert got[:2] == (i, j) and got[2] == pytest.approx(fraction, abs=tolerance)
+    i, j, fraction = table_position(n, 2.0 * math.pi * revolutions)
+    assert 0 <= i < n and j == (i + 1) % n and 0.0 <= fraction < 1.0
+    assert (i + fraction) % n == pytest.approx(0.0, abs=tolerance) or n - (i + fraction) < tolerance
 
 
 def gear_state(**values) -> np.ndarray:

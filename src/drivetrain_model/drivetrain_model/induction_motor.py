@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .inverter import SupplyProfile, advance_supply, inverter_array, step_voltage
-from .jit import kernel
+from .jit import inline_kernel, kernel
 from .parameters import InverterParameters, MotorParameters
 
 
@@ -37,7 +37,7 @@ S_PSI_DS, S_PSI_QS, S_PSI_DR, S_PSI_QR, S_THETA, S_FREQ, S_TARGET = range(7)
 MOTOR_STATE_SIZE = 7
 
 
-@kernel
+@inline_kernel
 def motor_derivatives(mp, psi_ds, psi_qs, psi_dr, psi_qr, u_ds, u_qs, omega_mech):
     """d(psi)/dt of eq. (24) in the stationary frame, and the torque of eq. (26)."""
     ls, lr, lm = mp[M_LS], mp[M_LR], mp[M_LM]

@@ -21,7 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .jit import kernel
+from .jit import inline_kernel, kernel
 from .parameters import InverterParameters
 
 TWO_PI = 2.0 * math.pi
@@ -42,7 +42,7 @@ def phase_peak_voltage(p: InverterParameters, frequency: float) -> float:
 I_UN, I_FN, I_U0, I_AC, I_FC, I_RAMP, I_PWM = range(7)
 
 
-@kernel
+@inline_kernel
 def phase_peak(ip, frequency):
     """The V/f law with boost, U = U_0 + (U_N - U_0) f / f_N (line RMS), as a phase peak voltage [V]."""
     line_rms = ip[I_U0] + (ip[I_UN] - ip[I_U0]) * frequency / ip[I_FN]
@@ -67,25 +67,48 @@ def _fraction_positive(g0, g1):
     return crossing if g0 > 0.0 else 1.0 - crossing
 
 
-@kernel
-def _leg_high_time(r0, r1, t0, t1, ip):
-    """Time within [t0, t1] that a leg with reference r0 -> r1 (linear) sits above the carrier.
+@inline_kernel
+def _carrier_points(t0, t1, ip):
+    """The carrier over a step [t0, t1]: (its next vertex after t0, its value at t0, at that vertex, at t1).
 
-    The carrier is linear between its vertices; a step (at most 1/8 of a carrier period long) contains at
-    most one vertex, where the interval is split. Exact for a linear reference.
-    """
+    The carrier is linear between its vertices; a step (at most 1/8 of a carrier period long) contains at most
+    one vertex. The three legs share these points."""
     fc = ip[I_FC]
     amplitude = ip[I_AC]
     vertex = (math.floor(t0 * fc * 2.0) + 1.0) / (2.0 * fc)  # next carrier peak or trough after t0
-    if vertex >= t1:
-        return (t1 - t0) * _fraction_positive(r0 - carrier(t0, amplitude, fc), r1 - carrier(t1, amplitude, fc))
-    rv = r0 + (r1 - r0) * (vertex - t0) / (t1 - t0)
-    cv = carrier(vertex, amplitude, fc)
-    first = (vertex - t0) * _fraction_positive(r0 - carrier(t0, amplitude, fc), rv - cv)
-    return first + (t1 - vertex) * _fraction_positive(rv - cv, r1 - carrier(t1, amplitude, fc))
+    return vertex, carrier(t0, amplitude, fc), carrier(vertex, amplitude, fc), carrier(t1, amplitude, fc)
 
 
 @kernel
+def _leg_high_time(r0, r1, t0, t1, points):
+    """Time within [t0, t1] that a leg with reference r0 -> r1 (linear) sits above the carrier.
+
+    ``points``: ``_carrier_points(t0, t1, ...)``; a step that holds the carrier's vertex is split there. Exact
+    for a linear reference.
+    """
+    vertex, c0, cv, c1 = points
+    if vertex >= t1:
+        return (t1 - t0) * _fraction_positive(r0 - c0, r1 - c1)
+    rv = r0 + (r1 - r0) * (vertex - t0) / (t1 - t0)
+    first = (vertex - t0) * _fraction_positive(r0 - c0, rv - cv)
+    return first + (t1 - vertex) * _fraction_positive(rv - cv, r1 - c1)
+
+
+# Largest reference rotation per step [rad] for which ``_rotation`` (its series) is exact to rounding.
+_SERIES_LIMIT = 0.1
+
+
+@kernel
+def _rotation(phi):
+    """(sin phi, cos phi) by their Taylor series, exact to rounding for |phi| <= _SERIES_LIMIT (the first term
+    left out is below 3e-19 there)."""
+    p2 = phi * phi
+    sine = phi * (1.0 - p2 / 6.0 * (1.0 - p2 / 20.0 * (1.0 - p2 / 42.0 * (1.0 - p2 / 72.0))))
+    cosine = 1.0 - p2 / 2.0 * (1.0 - p2 / 12.0 * (1.0 - p2 / 30.0 * (1.0 - p2 / 56.0 * (1.0 - p2 / 90.0))))
+    return sine, cosine
+
+
+@inline_kernel
 def step_voltage(ip, t, dt, theta, frequency):
     """Average stator voltage (alpha, beta) over [t, t + dt] for a reference at angle ``theta`` at t.
 
@@ -94,9 +117,13 @@ def step_voltage(ip, t, dt, theta, frequency):
     Amplitude-invariant Clarke transform, so that eq. (26) keeps its factor 1.5.
     """
     peak = phase_peak(ip, frequency)
-    theta1 = theta + TWO_PI * frequency * dt
+    phi = TWO_PI * frequency * dt
     s0, c0 = math.sin(theta), math.cos(theta)
-    s1, c1 = math.sin(theta1), math.cos(theta1)
+    if phi <= _SERIES_LIMIT:  # the end of the step's reference is the start's rotated by phi: two fewer libm calls
+        sp, cp = _rotation(phi)
+        s1, c1 = s0 * cp + c0 * sp, c0 * cp - s0 * sp
+    else:
+        s1, c1 = math.sin(theta + phi), math.cos(theta + phi)
     h = math.sqrt(3.0) / 2.0
     # sin(x - 2 pi/3) = -sin x / 2 - h cos x ; sin(x + 2 pi/3) = -sin x / 2 + h cos x
     ra0, rb0, rc0 = peak * s0, peak * (-0.5 * s0 - h * c0), peak * (-0.5 * s0 + h * c0)
@@ -104,9 +131,10 @@ def step_voltage(ip, t, dt, theta, frequency):
     if ip[I_PWM] > 0.5:
         half_dc = ip[I_AC]
         t1 = t + dt
-        la = half_dc * (2.0 * _leg_high_time(ra0, ra1, t, t1, ip) / dt - 1.0)
-        lb = half_dc * (2.0 * _leg_high_time(rb0, rb1, t, t1, ip) / dt - 1.0)
-        lc = half_dc * (2.0 * _leg_high_time(rc0, rc1, t, t1, ip) / dt - 1.0)
+        points = _carrier_points(t, t1, ip)
+        la = half_dc * (2.0 * _leg_high_time(ra0, ra1, t, t1, points) / dt - 1.0)
+        lb = half_dc * (2.0 * _leg_high_time(rb0, rb1, t, t1, points) / dt - 1.0)
+        lc = half_dc * (2.0 * _leg_high_time(rc0, rc1, t, t1, points) / dt - 1.0)
         common = (la + lb + lc) / 3.0
         va, vb, vc = la - common, lb - common, lc - common
     else:
@@ -114,7 +142,7 @@ def step_voltage(ip, t, dt, theta, frequency):
     return (2.0 / 3.0) * (va - 0.5 * vb - 0.5 * vc), (vb - vc) / math.sqrt(3.0)
 
 
-@kernel
+@inline_kernel
 def advance_supply(ip, dt, theta, frequency, target):
     """Reference angle and frequency after one step; the frequency ramps toward its setpoint."""
     theta = theta + TWO_PI * frequency * dt

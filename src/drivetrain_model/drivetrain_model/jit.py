@@ -7,6 +7,12 @@ stale machine code in the others. The cache therefore lives in a folder keyed on
 file of this package (below NUMBA_CACHE_DIR when it is set, else below the user's cache directory), so that
 any change to the model compiles afresh. ``error_model="numpy"`` drops Python's per-division zero checks
 from the inner loops; the kernels guard their own divisions.
+
+``inline_kernel`` is for the functions an integration step calls with arrays (the derivatives, the
+stiffness lookup, the inverter's step voltage): numba merges them into their caller at its IR level. Called
+as separate compiled functions they pass each array as a reference-counted structure, and those calls made
+up half of a step's time. Each inlined call site is compiled again, so the integration loop calls each of
+them from one place.
 """
 import hashlib
 import os
@@ -34,3 +40,4 @@ def _cache_root() -> Path:
 config.CACHE_DIR = str(_cache_root() / f"kernels-{_source_key()}")
 
 kernel = numba.njit(cache=True, error_model="numpy")
+inline_kernel = numba.njit(cache=True, error_model="numpy", inline="always")
