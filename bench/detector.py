@@ -1,7 +1,8 @@
 """Time to analyse and classify one 1 s window of 20 kHz, two channels (pinion y and gear y).
 
 Prints window_ms: the median over 30 windows of a TRF stage 3 signal, after a warm-up, with a baseline, each
-window order-tracked first from the 1 kHz speed stream (as the detector takes every window the stream covers).
+window order-tracked first from the 1 kHz speed stream (as the detector takes every window the stream covers),
+and the motor current's sidebands over the same span (phase a, 20 kHz).
 """
 import statistics
 import time
@@ -12,6 +13,7 @@ from drivetrain_model.cosimulation import Cosimulation
 from drivetrain_model.faults import Fault
 from fault_detector_node.analysis import analyse_window, learn_baseline
 from fault_detector_node.classifier import FaultClassifier
+from fault_detector_node.current_signature import current_signature
 from fault_detector_node.order_tracking import order_tracked
 
 
@@ -21,6 +23,8 @@ def main():
     sim.advance(sim.blocks_of(3.5))  # steady
     out = sim.advance(sim.blocks_of(2.0))
     accel = out.samples[:, [1, 3]]  # pinion y, gear y
+    current = out.currents[:, 0]
+    current_rate = sim.motor.probes.probes.output_rate
     fr = float(out.fine.pinion_speed.mean() / (2 * np.pi))
     every = int(round(sim.config.integration_rate / 1000.0))
     speed = out.fine.pinion_speed[::every]  # the motor/speed stream's 1 kHz
@@ -35,6 +39,8 @@ def main():
             window, mean = order_tracked(accel[start:start + rate, c], rate, start / rate, speed_t, speed)
             features, _ = analyse_window(window, rate, mean, baseline=baselines[c])
             classifier.classify(features)
+        first = int(start / rate * current_rate)
+        current_signature(current[first:first + int(current_rate)], current_rate, mean)
         if i >= 3:
             times.append(time.perf_counter() - t0)
     print(f"window_ms: {statistics.median(times) * 1e3:.1f}")

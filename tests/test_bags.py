@@ -12,6 +12,7 @@ import yaml
 
 from drivetrain_bags.bag import BagReport, BagWriter, read_messages
 from drivetrain_lab.graph import Collector, executable, fresh_domain, start_node, stop
+from drivetrain_lab.bag_recording import CURRENT_BAGS
 from drivetrain_lab.reproduction import difference, read_run, resimulate
 from drivetrain_model.description import load
 from drivetrain_ros import topics
@@ -84,12 +85,37 @@ def test_replay_verdicts_agree_with_the_bag_s_ground_truth(bag):
     assert judged >= 4
 
 
+def first_current_sidebands(report: dict) -> float:
+    """The weaker of a report's f_1 +- f_r current sidebands [dB re f_1]."""
+    levels = dict(zip(report["current_sideband_orders"], report["current_sideband_levels_db"]))
+    return min(levels[-1], levels[1])
+
+
+@pytest.mark.parametrize("machine", ["", "paper_realistic_"])
+def test_a_broken_tooth_s_current_sidebands_replay_from_its_bag_over_the_healthy_machine_s(machine):
+    """motor/current replays through the detector's current signature: the broken root's f_1 +- f_r stand far over
+    the healthy pair's, ideal probes and paper_realistic's noisy ones alike (docs/detector_evaluation.md)."""
+    bags = {name: replay(Path(BAGS[0].parent, machine + name)) for name in ("healthy", "root_fracture_4")}
+    levels = {}
+    for name, result in bags.items():
+        judged = [r for r in result.reports if r["current_sideband_orders"]]
+        assert len(judged) >= 4 and all(abs(r["supply_frequency"] - 60.0) < 0.1 for r in judged), name
+        levels[name] = [first_current_sidebands(r) for r in judged]
+    assert min(levels["root_fracture_4"]) > max(levels["healthy"]) + 10.0, levels
+    assert max(levels["root_fracture_4"]) < -60.0  # no louder than the co-simulation gives them (-68 dB)
+
+
 @pytest.mark.parametrize("bag", BAGS, ids=[b.name for b in BAGS])
 def test_the_physics_still_produces_the_committed_bags_sample_for_sample(bag):
     """The graph is lock-step and deterministic: the offline co-simulation of a bag's fault schedule gives its
-    accelerometer samples exactly. A change that moves the physics fails here (and must re-record the bags)."""
+    accelerometer and stator current samples exactly. A change that moves the physics fails here (and must
+    re-record the bags)."""
     run = read_run(bag)
-    assert difference(run.samples, resimulate(run)) == (0.0, 0.0)
+    accel, currents = resimulate(run)
+    assert difference(run.accel.samples, accel) == (0.0, 0.0)
+    assert (run.current is not None) == (bag.name in CURRENT_BAGS)
+    if run.current is not None:
+        assert difference(run.current.samples, currents) == (0.0, 0.0)
 
 
 def test_accelerometer_stream_in_the_bags_has_no_gap():

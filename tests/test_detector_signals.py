@@ -369,11 +369,11 @@ def test_the_extent_needs_both_sides_and_every_order_from_1():
 
 
 def test_a_sideband_counts_from_6_db_over_the_local_floor():
-    from fault_detector_node.analysis import _local_floor
+    from fault_detector_node.analysis import local_floor
 
     noise = np.random.default_rng(21).normal(0.0, 0.05, T.shape)
     base = tone(FM, 10.0) + noise
-    floor = _local_floor(amplitude_spectrum(base, RATE), FM, FR, 6)
+    floor = local_floor(amplitude_spectrum(base, RATE), FM, FR, 6)
     # orders 1-2 clearly above, order 3 8 dB above the floor: counted with the 6 dB margin, not with 9.5 dB
     signal = base + sidebands((1, 2), floor * 10) + sidebands((3,), floor * 10 ** (8 / 20))
     assert analyse_window(signal, RATE, FR)[0].sideband_extent == 3
@@ -590,28 +590,28 @@ def clean_floor(seed: int, level: float, clear_bins: int) -> np.ndarray:
 
 @pytest.mark.parametrize("margin_db, counted", [(6.12, True), (5.88, False)])
 def test_the_floor_margin_is_6_db_to_a_tenth_of_a_db(margin_db, counted):
-    from fault_detector_node.analysis import _local_floor
+    from fault_detector_node.analysis import local_floor
 
     base = tone(FM, 10.0) + clean_floor(3, 0.01, 7)
     lines = sidebands((1, 2), 1.0)
-    floor = _local_floor(amplitude_spectrum(base + lines + sidebands((3,), 0.02), RATE), FM, FR, 6)
+    floor = local_floor(amplitude_spectrum(base + lines + sidebands((3,), 0.02), RATE), FM, FR, 6)
     signal = base + lines + sidebands((3,), floor * 10 ** (margin_db / 20))
     spectrum = amplitude_spectrum(signal, RATE)
-    assert _local_floor(spectrum, FM, FR, 6) == pytest.approx(floor, rel=1e-4)  # the lines leave the floor alone
+    assert local_floor(spectrum, FM, FR, 6) == pytest.approx(floor, rel=1e-4)  # the lines leave the floor alone
     assert analyse_window(signal, RATE, FR)[0].sideband_extent == (3 if counted else 2)
 
 
 def test_the_local_floor_leaves_out_5_bins_either_side_of_a_line_in_bins_of_any_width():
     """Half a second: 2 Hz bins, so the exclusion is 10 Hz. The floor is 1 beyond 10 Hz from every line and 0.1
     nearer (a lobe that wide would pull the median down to 0.1 if it were counted)."""
-    from fault_detector_node.analysis import _local_floor
+    from fault_detector_node.analysis import local_floor
     from fault_detector_node.spectrum import AmplitudeSpectrum
 
     f = np.arange(0.0, 10000.0, 2.0)
     distance = np.abs((f - FM) / FR - np.round((f - FM) / FR)) * FR
     amplitudes = np.where(distance > 10.0, 1.0, 0.1)
     amplitudes[distance <= 2.0] = 50.0  # the lines themselves
-    assert _local_floor(AmplitudeSpectrum(f, amplitudes), FM, FR, 6) == 1.0
+    assert local_floor(AmplitudeSpectrum(f, amplitudes), FM, FR, 6) == 1.0
 
 
 def test_a_line_9_bins_from_the_nominal_inverter_frequency_is_outside_the_8_bin_search():
@@ -725,12 +725,12 @@ def test_an_unanalysable_window_keeps_its_shaft_frequency_and_source_and_says_th
 def test_a_band_without_room_between_its_lines_has_no_floor_and_no_warning():
     import warnings
 
-    from fault_detector_node.analysis import _local_floor
+    from fault_detector_node.analysis import local_floor
 
     spectrum = amplitude_spectrum(tone(FM, 1.0), RATE)
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        assert math.isnan(_local_floor(spectrum, 21 * 4.0, 4.0, 6))  # lines 4 Hz apart: every bin near one
+        assert math.isnan(local_floor(spectrum, 21 * 4.0, 4.0, 6))  # lines 4 Hz apart: every bin near one
 
 
 # --- the speed fit on a spectrum of known content ----------------------------------------------------------

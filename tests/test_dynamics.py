@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from drivetrain_model.accelerometer import Accelerometer
+from drivetrain_model.sampling import AntiAliasedSampler
 from drivetrain_model.cosimulation import Cosimulation
 from drivetrain_model.drivetrain import CoupledDrivetrain, GearPair
 from drivetrain_model.faults import Fault
@@ -43,7 +43,7 @@ def steady_record(config=CONFIG, fault=Fault(), load=None, settle=3.5, record=1.
     """Start up (frequency and load ramps), settle, record; optionally switch the fault and record again."""
     rate = config.integration_rate
     drive = CoupledDrivetrain(config, fault, load, start_from_standstill=standstill)
-    sensor = Accelerometer(rate, OUTPUT_RATE, 4)
+    sensor = AntiAliasedSampler(rate, OUTPUT_RATE, 4)
     sensor.process(drive.advance(int(settle * rate)).accelerations)
     records = []
     for next_fault in (None, then_fault):
@@ -178,7 +178,7 @@ def test_cosimulation_in_5ms_blocks_matches_the_coupled_reference():
     ref = CoupledDrivetrain(CONFIG).advance(settle + record)
     results = []
     for run in (co, ref):
-        accel = Accelerometer(rate, OUTPUT_RATE, 4).process(run.accelerations)[-int(record * OUTPUT_RATE / rate):]
+        accel = AntiAliasedSampler(rate, OUTPUT_RATE, 4).process(run.accelerations)[-int(record * OUTPUT_RATE / rate):]
         fr = run.pinion_speed[-record:].mean() / (2 * math.pi)
         spectrum = amplitude_spectrum(accel[:, 1], OUTPUT_RATE, window="hann")  # a sharp peak to locate
         results.append((fr, spectrum.peak_frequency(Z1 * fr, 3), spectrum.peak_frequency(2 * Z1 * fr, 3),

@@ -13,6 +13,7 @@ CONFIG = DrivetrainConfig()
 B = 500  # steps per block
 DECIMATION = 5  # 100 kHz integration, 20 kHz accelerometers
 RUN = 7  # the motor run every block belongs to
+NO_CURRENTS = np.empty((0, 3))  # a block whose current probes took no sample
 
 
 def torque_blocks(count: int) -> list[np.ndarray]:
@@ -241,12 +242,13 @@ def test_speed_samples_follow_the_global_step_index_whatever_the_block_start():
     speed = np.arange(250.0)
     from drivetrain_model.exchange import TorqueBlock
 
-    block = TorqueBlock(RUN, first_step=130, torque=np.zeros(250), speed=speed)
+    block = TorqueBlock(RUN, first_step=130, torque=np.zeros(250), speed=speed, currents=NO_CURRENTS,
+                        first_current_sample=0)
     first, samples = block.speed_samples(100)
     # steps 130 ... 379: those with (index + 1) a multiple of 100 are 199 and 299 (the 2nd and 3rd decimated)
     assert first == 2
     np.testing.assert_array_equal(samples, [69.0, 169.0])
-    assert block.index == 0 and TorqueBlock(RUN, 750, np.zeros(250), speed).index == 3
+    assert block.index == 0 and TorqueBlock(RUN, 750, np.zeros(250), speed, NO_CURRENTS, 0).index == 3
 
 
 def test_a_fresh_gear_side_takes_block_0_without_a_notice():
@@ -356,7 +358,7 @@ def test_the_answer_is_the_block_s_mean_shaft_speed_and_mesh_torque():
 def test_speed_samples_at_every_step():
     from drivetrain_model.exchange import TorqueBlock
 
-    first, samples = TorqueBlock(RUN, 40, np.zeros(10), np.arange(10.0)).speed_samples(1)
+    first, samples = TorqueBlock(RUN, 40, np.zeros(10), np.arange(10.0), NO_CURRENTS, 0).speed_samples(1)
     assert first == 41 and samples.tolist() == list(np.arange(10.0))
 
 

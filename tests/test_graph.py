@@ -7,7 +7,7 @@ import pytest
 from diagnostic_msgs.msg import DiagnosticStatus
 
 from drivetrain_lab.graph import fresh_domain, set_parameters, start_node, stop
-from drivetrain_lab.reproduction import RecordedRun, resimulate
+from drivetrain_lab.reproduction import RecordedRun, Stream, resimulate
 from drivetrain_model.description import DrivetrainDescription
 from drivetrain_model.faults import Fault
 from drivetrain_model.parameters import DrivetrainConfig, SensorParameters
@@ -20,11 +20,12 @@ RATE = int(SensorParameters().output_rate)
 Z1 = DrivetrainConfig().pair.pinion.teeth
 
 
-def stream(blocks) -> np.ndarray:
-    """The blocks as one gap-free array of samples, checked by their first-sample indices."""
+def stream(blocks, from_start: bool = True) -> np.ndarray:
+    """The blocks as one gap-free array of samples, checked by their first-sample indices (and to start at the
+    stream's first sample, ``from_start``)."""
     for a, b in zip(blocks, blocks[1:]):
         assert b.first_sample_index == a.next_sample_index, "gap or overlap in the stream"
-    assert blocks[0].first_sample_index == 0
+    assert blocks[0].first_sample_index == 0 or not from_start
     return np.concatenate([b.samples for b in blocks])
 
 
@@ -93,14 +94,21 @@ def impossible_parameters(graph):
     assert graph.gear.poll() is None and graph.motor.poll() is None
 
 
-def offline_equivalent(collector, sensor=SensorParameters()) -> tuple[np.ndarray, np.ndarray]:
-    """The graph's accelerometer stream so far and what the offline co-simulation gives for the same run (the
-    fault schedule the graph announced on gear/fault_state)."""
+def offline_equivalent(collector, sensor=SensorParameters()) -> tuple[np.ndarray, np.ndarray, np.ndarray,
+                                                                       np.ndarray]:
+    """The graph's accelerometer and stator current streams so far and what the offline co-simulation gives for
+    the same run (the fault schedule the graph announced on gear/fault_state)."""
     with collector.lock:
         graph = stream(list(collector.accel))
+        # the motor publishes its first blocks as it starts: a subscriber that matched later has missed them
+        currents = stream(list(collector.currents), from_start=False)
+        first_current = collector.currents[0].first_sample_index
         schedule = sorted((f.first_sample_index, Fault(f.fault_type, f.stage)) for f in collector.fault_states)
-    run = RecordedRun(0, graph, RATE, topics.ACCELERATION_CHANNELS, schedule, DrivetrainDescription(sensor=sensor))
-    return graph, resimulate(run)
+    run = RecordedRun(Stream(0, graph, RATE, topics.ACCELERATION_CHANNELS),
+                      Stream(first_current, currents, RATE, topics.CURRENT_CHANNELS), schedule,
+                      DrivetrainDescription(sensor=sensor))
+    accel, offline_currents = resimulate(run)
+    return graph, accel, currents, offline_currents
 
 
 class TestOneRunningGraph:
@@ -112,11 +120,12 @@ class TestOneRunningGraph:
     def test_impossible_parameters_are_refused_with_the_reason_and_publishing_goes_on(self, graph):
         impossible_parameters(graph)
 
-    def test_the_graph_gives_the_offline_cosimulation_s_samples_healthy_and_after_the_change(self, graph):
-        graph_samples, offline = offline_equivalent(graph.collector)
+    def test_the_graph_gives_the_offline_cosimulation_s_streams_healthy_and_after_the_change(self, graph):
+        graph_samples, offline, graph_currents, offline_currents = offline_equivalent(graph.collector)
         assert len({f.fault_type for f in graph.collector.fault_states}) == 2  # healthy, then TRF 4
-        assert graph_samples.shape[0] > 7 * RATE
+        assert graph_samples.shape[0] > 7 * RATE and graph_currents.shape[0] > 7 * RATE
         np.testing.assert_array_equal(graph_samples, offline)
+        np.testing.assert_array_equal(graph_currents, offline_currents)
 
 
 def test_a_noisy_run_with_a_runtime_change_equals_the_offline_cosimulation_sample_for_sample():
@@ -128,10 +137,11 @@ def test_a_noisy_run_with_a_runtime_change_equals_the_offline_cosimulation_sampl
         assert g.set_gear_parameters(fault="flank_fracture_2")["successful"]
         assert g.collector.wait_for(lambda c: len(c.fault_states) == 2, 30)
         g.until_samples(g.collector.fault_states[-1].first_sample_index + RATE)
-        graph_samples, offline = offline_equivalent(g.collector, sensor)
+        graph_samples, offline, graph_currents, offline_currents = offline_equivalent(g.collector, sensor)
     finally:
         g.close()
     np.testing.assert_array_equal(graph_samples, offline)
+    np.testing.assert_array_equal(graph_currents, offline_currents)
 
 
 def test_killing_the_motor_is_reported_and_a_restarted_motor_restarts_the_run():

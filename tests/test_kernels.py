@@ -175,7 +175,7 @@ def test_the_block_mean_is_hann_weighted():
 def test_a_motor_block_integrates_its_fluxes_with_rk4_at_a_held_speed():
     state = np.zeros(7)
     state[S_FREQ] = state[S_TARGET] = 60.0
-    torque, speed = motor_block(motor(), sine(), state, 0, 3, 1e-5, 150.0, 0.0, 0.0, 0.0, 0.0)
+    torque, speed, _ = motor_block(motor(), sine(), state, 0, 3, 1e-5, 150.0, 0.0, 0.0, 0.0, 0.0)
     assert speed.tolist() == [150.0] * 3  # no inertia: the speed is held
     reference = np.zeros(4)
     theta = 0.0
@@ -195,7 +195,7 @@ def test_a_motor_block_with_inertia_accelerates_the_shaft_by_its_torque():
     fluxes = np.array([0.9, 0.1, 0.85, 0.05])
     state = np.concatenate([fluxes, [0.0, 60.0, 60.0]])
     inertia, load, friction, dt, w = 0.107, 20.0, 0.01771, 1e-6, 100.0
-    _, speed = motor_block(motor(), sine(), state, 0, 1, dt, w, load, inertia, friction, 0.0)
+    _, speed, _ = motor_block(motor(), sine(), state, 0, 1, dt, w, load, inertia, friction, 0.0)
     u = step_voltage(sine(), 0.0, dt, 0.0, 60.0)
 
     def f(x, speed_now):  # the shaft: J dw/dt = T_e - T_load - F w, beside the fluxes' eq. (24)
@@ -208,7 +208,7 @@ def test_a_motor_block_with_inertia_accelerates_the_shaft_by_its_torque():
     _, a4 = f(fluxes + dt * k3, w + dt * a3)
     assert speed[0] == pytest.approx(w + dt / 6 * (a1 + 2 * a2 + 2 * a3 + a4), rel=1e-12)
     state = np.array([0.9, 0.1, 0.85, 0.05, 0.0, 60.0, 60.0])
-    _, drifting = motor_block(motor(), sine(), state, 0, 1, 1e-6, 100.0, 0.0, 0.0, 0.0, 5.0)
+    _, drifting, _ = motor_block(motor(), sine(), state, 0, 1, 1e-6, 100.0, 0.0, 0.0, 0.0, 5.0)
     assert drifting[0] == pytest.approx(100.0 + 5.0 * 1e-6, abs=1e-12)  # the correction's drift alone
 
 
@@ -366,7 +366,7 @@ def test_many_motor_steps_with_inertia_are_rk4_on_fluxes_and_shaft_written_out(s
     fluxes = np.array([0.9, 0.1, 0.85, 0.05])
     state = np.concatenate([fluxes, [0.4, 60.0, 60.0]])
     dt, n, w, load, inertia, friction, drift = 2e-5, 20, 150.0, 30.0, 0.107, 0.01771, 40.0
-    torque, speed = motor_block(motor(), supply(), state, first_step, n, dt, w, load, inertia, friction, drift)
+    torque, speed, _ = motor_block(motor(), supply(), state, first_step, n, dt, w, load, inertia, friction, drift)
     theta = 0.4
     for k in range(n):
         u = step_voltage(supply(), (first_step + k) * dt, dt, theta, 60.0)
@@ -397,7 +397,7 @@ def test_the_speed_prediction_s_load_follows_the_mesh_torque_through_a_50_ms_fil
     second = model.advance(n, ShaftMeasurement(181.0, 80.0))
     load = 50.0 + (n * dt / 0.05) * (80.0 - 50.0)
     drift = (181.0 - block_mean(first.speed)) / (n * dt)
-    torque, speed = motor_block(motor(), pwm(), state, index, n, dt, float(first.speed[-1]), load,
+    torque, speed, _ = motor_block(motor(), pwm(), state, index, n, dt, float(first.speed[-1]), load,
                                 MOTOR.rotor_inertia + 0.005, MOTOR.friction, drift)
     np.testing.assert_array_equal(second.speed, speed)
     np.testing.assert_array_equal(second.torque, torque)
@@ -412,7 +412,7 @@ def test_without_inertia_each_block_holds_the_measured_speed():
     assert block.speed.tolist() == [125.0] * 3 and block.torque.shape == (3,)
     at_rest = MotorModel(1e-5, pinion_inertia=0.005)
     state, index = at_rest.state.copy(), at_rest.step_index
-    _, speed = motor_block(motor(), pwm(), state, index, 3, 1e-5, 0.0, 0.0, MOTOR.rotor_inertia + 0.005,
+    _, speed, _ = motor_block(motor(), pwm(), state, index, 3, 1e-5, 0.0, 0.0, MOTOR.rotor_inertia + 0.005,
                            MOTOR.friction, 0.0)
     np.testing.assert_array_equal(at_rest.advance(3, None).speed, speed)
 

@@ -44,5 +44,13 @@ float64 na4
 # Occupied phase-portrait area relative to the healthy baseline [-].
 float64 phase_area_ratio
 
+# The stator current's evidence over the same window (motor current signature analysis), NaN and empty without
+# a motor/current stream: the supply line f_1 found in phase a's current [Hz], the orders k of f_1 + k*f_r1 read
+# and their levels relative to the f_1 line [dB], and the local floor between those lines relative to it [dB].
+float64 supply_frequency
+int32[] current_sideband_orders
+float64[] current_sideband_levels_db
+float64 current_floor_db
+
 # Human-readable explanation of the verdict.
 string summary

@@ -3,8 +3,10 @@
 Each bag: the three nodes (one drivetrain description for all) and the recorder on a DDS domain of their own,
 the motor as fast as the exchange allows, the span 3.0-6.5 s of simulated time (after the start-up transient)
 of the accelerometers, the motor speed, the ground truth, the detector's live reports and /clock; the bags of
-other drivetrains than the paper's also the key-phasor and the description simulated (gear/drivetrain). One
-more bag changes the fault at runtime.
+other drivetrains than the paper's also the key-phasor and the description simulated (gear/drivetrain); the
+bags of CURRENT_BAGS also the stator currents (motor/current: 20 kHz, three channels, about 1.4 MB per bag, so
+only where the current shows something: a healthy pair and the faults it reveals). One more bag changes the fault
+at runtime.
 
 Usage: make bags, or python -m drivetrain_lab.bag_recording [--out bags] [name ...]
 """
@@ -23,6 +25,8 @@ TOPICS = [topics.GEAR_ACCELERATION, topics.GEAR_FAULT_STATE, topics.MOTOR_SPEED,
           topics.CLOCK]
 # the bags of other drivetrains also hold the key-phasor and the description they were simulated with
 DESCRIBED_TOPICS = TOPICS + [topics.GEAR_KEYPHASOR, topics.GEAR_DRIVETRAIN]
+CURRENT_BAGS = {"healthy", "root_fracture_4", "interior_fatigue_2", "paper_realistic_healthy",
+                "paper_realistic_root_fracture_4"}
 BAGS = {  # name: (drivetrain, fault at start, runtime change (at simulated s, fault), stop time)
     "healthy": ("paper", ("healthy", 0), None, 6.5),
     "root_fracture_4": ("paper", ("root_fracture", 4), None, 6.5),
@@ -49,9 +53,10 @@ def record(name: str, out: Path) -> None:
     collector = Collector(domain)
     gear = start_node("gear_sim_node", domain, fault=Fault(fault_type, stage).label, drivetrain=drivetrain)
     detector = start_node("fault_detector_node", domain, drivetrain=drivetrain)
-    recorder = start_node("drivetrain_bags", domain, executable_name="recorder", bag=str(path),
-                          topics=TOPICS if drivetrain == "paper" else DESCRIBED_TOPICS, start_time=3.0,
-                          stop_time=stop_time, compression="zstd")
+    recorded = (TOPICS if drivetrain == "paper" else DESCRIBED_TOPICS) + \
+        ([topics.MOTOR_CURRENT] if name in CURRENT_BAGS else [])
+    recorder = start_node("drivetrain_bags", domain, executable_name="recorder", bag=str(path), topics=recorded,
+                          start_time=3.0, stop_time=stop_time, compression="zstd")
     try:
         collector.wait_for(lambda c: c.publishers_of(topics.DETECTOR_REPORT) and
                            c.recorded(topics.GEAR_FAULT_STATE) >= 1, 60)

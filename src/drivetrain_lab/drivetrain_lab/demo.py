@@ -81,10 +81,10 @@ def main() -> int:
 
 
 def plot(result):
-    run = read_run(BAG)
-    rate = int(run.sample_rate)
-    y = run.samples[:, run.channel_names.index(topics.ACCELERATION_CHANNELS[1])]
-    first = run.first_sample
+    accel = read_run(BAG).accel
+    rate = int(accel.sample_rate)
+    y = accel.samples[:, accel.channel_names.index(topics.ACCELERATION_CHANNELS[1])]
+    first = accel.first_sample
     reports = result.reports
     # one column per fault the bag went through: its last whole second before the next change
     changes = sorted(result.truth) + [(first + y.shape[0], None)]

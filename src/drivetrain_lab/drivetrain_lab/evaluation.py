@@ -24,12 +24,15 @@ from fault_detector_node.labels import FAULT_TYPES, FaultLabel, VerdictKind  # n
 
 from .fleet import add_cluster_arguments, dask_client  # noqa: E402
 from .progress import progress  # noqa: E402
-from .signatures import ALL_FAULTS, featurize, label, operating_grid, record  # noqa: E402
+from .signatures import ALL_FAULTS, current_windows, featurize, label, operating_grid, record  # noqa: E402
 
 FREQUENCIES = (45.0, 55.0)
 LOADS = (0.35, 0.65, 0.9)
 NOISE_DB = (float("inf"), 20.0, 10.0)
 SEEDS = (1, 2, 3)
+# [A] the current probes' white noise: none, a tenth of paper_realistic's, paper_realistic's (model_parameters.md)
+CURRENT_NOISE = (0.0, 0.005, 0.05)
+CURRENT_RISE_DB = 6.0  # a window reveals a fault in the current when f_1 +- f_r stand this far over the healthy's
 DOCS = Path(__file__).resolve().parents[3] / "docs"  # the repository's, from the source tree
 HEALTHY = str(FaultLabel())
 CLASSES = [str(label(f)) for f in ALL_FAULTS]
@@ -44,16 +47,33 @@ def predicted_label(verdict) -> str:
     return "undetermined"
 
 
-def point_rows(point) -> tuple[list, float]:
-    """(true, predicted, noise, features) of every window of ``point``, and the peak mesh force of TIFF 2 over
-    that of TRF 4 there (on a worker)."""
+def point_rows(point) -> tuple[list, float, list]:
+    """(true, predicted, noise, features) of every window of ``point``, the peak mesh force of TIFF 2 over that of
+    TRF 4 there, and (true, probe noise, the weaker of f_1 +- f_r [dB re f_1], that over the highest healthy
+    window's of another noise draw at the same point and noise [dB]) of every current window (on a worker)."""
     classifier = FaultClassifier.load()
     recordings = record(point)
     peak = {str(label(r.fault)): r.peak_mesh_force for r in recordings}
     rows = [(str(true), predicted_label(verdict), snr, features)
             for snr in NOISE_DB for seed in SEEDS
             for true, features, verdict in featurize(recordings, snr, seed, classifier)]
-    return rows, peak["interior_fatigue_2"] / peak["root_fracture_4"]
+    current_rows = []
+    for noise in CURRENT_NOISE:
+        levels = {}  # seed -> class -> the windows' first sidebands
+        for seed in SEEDS:
+            rng = np.random.default_rng([seed, 7])
+            levels[seed] = {str(label(r.fault)): [first_pair_db(s) for s in current_windows(r, noise, rng)]
+                            for r in recordings}
+        for seed, baseline_seed in zip(SEEDS, SEEDS[1:] + SEEDS[:1]):
+            reference = max(levels[baseline_seed][HEALTHY])  # the machine's healthy level, another noise draw
+            current_rows += [(cls, noise, level, level - reference) for cls, values in levels[seed].items()
+                             for level in values]
+    return rows, peak["interior_fatigue_2"] / peak["root_fracture_4"], current_rows
+
+
+def first_pair_db(signature) -> float:
+    """The weaker of the current's f_1 +- f_r sidebands [dB re f_1]."""
+    return float(min(signature.sideband_levels_db[k] for k in (-1, 1)))
 
 
 def main(argv=None):
@@ -63,15 +83,17 @@ def main(argv=None):
     started = time.perf_counter()
     rows = []  # (true, predicted, noise, features)
     impact_ratios = []  # peak mesh force of TIFF 2 over that of TRF 4, per operating point
+    current_rows = []  # (true, probe noise, first sidebands [dB re f_1], their rise over healthy [dB])
     grid = operating_grid(FREQUENCIES, LOADS)
     with dask_client(args.workers, args.scheduler) as client:
         futures = client.map(point_rows, grid, pure=False)
         for point, future in progress(zip(grid, futures), "evaluation, operating point by point", len(grid)):
-            point_result, ratio = future.result()
+            point_result, ratio, point_currents = future.result()
             rows += point_result
             impact_ratios.append(ratio)
+            current_rows += point_currents
             print(f"[evaluate] {point}: {len(rows)} windows ({time.perf_counter() - started:.0f} s)", flush=True)
-    write_report(rows, impact_ratios, time.perf_counter() - started)
+    write_report(rows, impact_ratios, current_rows, time.perf_counter() - started)
 
 
 def rates(rows):
@@ -110,7 +132,41 @@ CHANGES = """## What changed since the previous evaluation
 """
 
 
-def write_report(rows, impact_ratios, seconds):
+def current_section(current_rows) -> list[str]:
+    """What the stator current alone reveals, per class and probe noise."""
+    lines = ["## The motor current alone (MCSA)", "",
+             "The same recordings' phase a stator current (motor_node's motor/current, 20 kHz) over the same 1 s "
+             "windows, through the detector's `current_signature`: the weaker of the sidebands f_1 +- f_r, in dB "
+             "re the supply line, and its rise over the highest healthy window's of another noise draw at the same "
+             "operating point and probe noise (the machine's healthy baseline). A window *reveals* the fault when "
+             "that rise is at least "
+             f"{CURRENT_RISE_DB:g} dB. Probe noise: white, per phase sample (paper_realistic's probes: 0.05 A). "
+             "The co-simulation's exchange puts TRF 4's and TIFF 2's f_1 +- f_r about 5 dB above the fully coupled "
+             "model's (docs/model_parameters.md, stator current probes).", "",
+             "| class | " + " | ".join(f"probe noise {n:g} A: f_1 +- f_r median [dB] / rise median [dB] / revealed"
+                                      for n in CURRENT_NOISE) + " |",
+             "|---" * (len(CURRENT_NOISE) + 1) + "|"]
+    revealed_by = {}
+    for cls in CLASSES:
+        cells = []
+        for noise in CURRENT_NOISE:
+            mine = [(level, rise) for c, n, level, rise in current_rows if c == cls and n == noise]
+            share = float(np.mean([rise >= CURRENT_RISE_DB for _, rise in mine]))
+            revealed_by[cls, noise] = share
+            cells.append(f"{np.median([lv for lv, _ in mine]):.1f} / {np.median([r for _, r in mine]):+.1f} / "
+                         f"{share:.1%}")
+        lines.append(f"| {cls} | " + " | ".join(cells) + " |")
+    lines.append("")
+    for noise in CURRENT_NOISE:
+        shown = [c for c in CLASSES if c != HEALTHY and revealed_by[c, noise] >= 0.95]
+        lines.append(f"- Probe noise {noise:g} A: the current alone reveals (in at least 95 % of windows) "
+                     + (", ".join(shown) if shown else "no fault stage") + f"; healthy windows over the baseline "
+                     f"(false alarms) {revealed_by[HEALTHY, noise]:.1%}.")
+    lines.append("")
+    return lines
+
+
+def write_report(rows, impact_ratios, current_rows, seconds):
     lines = ["# Fault detector: held-out evaluation", "",
              f"Generated by `make evaluate` (`drivetrain_lab.evaluation`, {len(rows)} windows, {seconds:.0f} s). "
              f"Operating points not used for calibration: supply {FREQUENCIES} Hz x load {LOADS} of rated; sensor "
@@ -180,6 +236,7 @@ def write_report(rows, impact_ratios, seconds):
                  "flight; TIFF 2's peak mesh force (the simulator's) is "
                  f"{min(impact_ratios):.2f}-{max(impact_ratios):.2f} times TRF 4's over these operating points.")
     lines.append("")
+    lines += current_section(current_rows)
     confusion = np.zeros((len(CLASSES), len(PREDICTED)), dtype=int)
     for true, predicted, _, _ in rows:
         confusion[CLASSES.index(true), PREDICTED.index(predicted)] += 1

@@ -159,7 +159,8 @@ def seeded(description, seed: int, recording: str = ""):
     config = dataclasses.replace(config, errors=dataclasses.replace(config.errors, seed=seed),
                                  load=dataclasses.replace(config.load, seed=drawn))
     return dataclasses.replace(description, drivetrain=config,
-                               sensor=dataclasses.replace(description.sensor, seed=drawn))
+                               sensor=dataclasses.replace(description.sensor, seed=drawn),
+                               current_sensor=dataclasses.replace(description.current_sensor, seed=drawn))
 
 
 SPEED_RATE = 1000.0  # [Hz] of motor/speed, as motor_node publishes it
@@ -185,10 +186,11 @@ def write_bag(spec: RunSpec, path: Path) -> None:
         config = dataclasses.replace(config, load=dataclasses.replace(config.load, **point["load_fluctuation"]))
     fault = description.cracks.of(Fault.parse(spec.fault))
     sim = Cosimulation(config, fault, point.get("load_fraction", 1.0) * config.rated_load_torque,
-                       point.get("supply_frequency", config.inverter.rated_frequency), sensor=description.sensor)
+                       point.get("supply_frequency", config.inverter.rated_frequency), sensor=description.sensor,
+                       current_sensor=description.current_sensor)
     if point.get("supply_profile"):
         sim.motor.model.set_supply_profile(SupplyProfile.parse(point["supply_profile"]))
-    run, rate = 1, description.sensor.output_rate
+    run, rate, current_rate = 1, description.sensor.output_rate, description.current_sensor.output_rate
     sim.advance(sim.blocks_of(spec.settle))
     writer = BagWriter(path, compression="zstd")
     try:
@@ -214,6 +216,11 @@ def write_bag(spec: RunSpec, path: Path) -> None:
             speed = np.ascontiguousarray(speed)
             writer.write(topics.absolute(topics.MOTOR_SPEED), waveform, round(first_speed / SPEED_RATE * 1e9),
                          serialize_message(streams.rotor_speed(speed, SPEED_RATE, first_speed, run)))
+            if out.currents.shape[0]:
+                writer.write(topics.absolute(topics.MOTOR_CURRENT), waveform,
+                             round(out.first_current_sample / current_rate * 1e9),
+                             serialize_message(streams.stator_current(out.currents, current_rate,
+                                                                      out.first_current_sample, run)))
     finally:
         writer.close()
 

@@ -110,12 +110,13 @@ class Collector:
         self.node = rclpy.create_node("test_collector", namespace=namespace, context=self.context)
         self.lock = threading.RLock()
         self.accel, self.motor_speed, self.fault_states, self.diagnostics, self.reports = [], [], [], [], []
-        self.windows, self.keyphasor, self.descriptions = [], [], []
+        self.windows, self.keyphasor, self.descriptions, self.currents = [], [], [], []
         for msgtype, name, store, waveform in (
                 (WaveformBlock, topics.GEAR_ACCELERATION, self.accel, True),
                 (WaveformBlock, topics.GEAR_KEYPHASOR, self.keyphasor, True),
                 (String, topics.GEAR_DRIVETRAIN, self.descriptions, False),
                 (WaveformBlock, topics.MOTOR_SPEED, self.motor_speed, True),
+                (WaveformBlock, topics.MOTOR_CURRENT, self.currents, True),
                 (FaultState, topics.GEAR_FAULT_STATE, self.fault_states, False),
                 (DiagnosticArray, topics.DIAGNOSTICS, self.diagnostics, False),
                 (FaultReport, topics.DETECTOR_REPORT, self.reports, False),

@@ -55,7 +55,7 @@ TARGETS = [
     Target("drivetrain_model", "mesh_stiffness.py", STIFFNESS_TESTS),
     Target("drivetrain_model", "parameters.py", ("tests/test_model_parameters.py",)),
     Target("drivetrain_model", "description.py", ("tests/test_description.py",)),
-    Target("drivetrain_model", "accelerometer.py", ("tests/test_accelerometer.py",)),
+    Target("drivetrain_model", "sampling.py", ("tests/test_sampling.py",)),
     Target("drivetrain_model", "exchange.py", ("tests/test_exchange.py",)),
     Target("drivetrain_model", "inverter.py", ("tests/test_kernels.py",), plain_python=True),
     Target("drivetrain_model", "induction_motor.py", ("tests/test_kernels.py", "tests/test_closed_forms.py"),
@@ -267,10 +267,10 @@ EXPLANATIONS: dict[str, dict[str, str]] = {
         "x_to_yaml#2": "equivalent: PyYAML takes a falsy sort_keys as False",
         "x_to_yaml#6": "equivalent: PyYAML 6's default_flow_style is False already",
     },
-    "accelerometer": {
+    "sampling": {
         "x_allowed_output_rates#11": "equivalent: for positive rates int(a / b) equals int(a // b)",
-        "x.Accelerometer.__init__#67": "equivalent: the linear-phase taps are symmetric, reversed or not",
-        "x.Accelerometer.__init__#9": BOUNDARY,
+        "x.AntiAliasedSampler.__init__#67": "equivalent: the linear-phase taps are symmetric, reversed or not",
+        "x.AntiAliasedSampler.__init__#9": BOUNDARY,
     },
     "exchange": {
         "x.GearExchange.on_torque#51": "equivalent: a block ahead of the expected step belongs to the followed run, "
@@ -322,11 +322,11 @@ EXPLANATIONS: dict[str, dict[str, str]] = {
         "x_time_domain_features#40": "equivalent: scipy's kurtosis of a constant signal is NaN already (and it "
         "does not warn), which the guard gives too",
         "x_time_domain_features#44": "equivalent: scipy takes a falsy fisher as False (the Pearson kurtosis)",
-        **_same(BOUNDARY, "x__local_floor#20", "x_analyse_window#138", "x_analyse_window#169",
-                "x_analyse_window#99", "x_analyse_window#255", "x_analyse_window#265", "x__local_floor#5",
+        **_same(BOUNDARY, "x_local_floor#20", "x_analyse_window#138", "x_analyse_window#169",
+                "x_analyse_window#99", "x_analyse_window#255", "x_analyse_window#265", "x_local_floor#5",
                 "x_speed_fit#104", "x_speed_fit#98"),
         "x_speed_fit#34": "equivalent: 1e-300 is below every amplitude's float spacing",
-        **_same("equivalent: float('NAN') is NaN", "x__local_floor#29", "x_analyse_window#198",
+        **_same("equivalent: float('NAN') is NaN", "x_local_floor#29", "x_analyse_window#198",
                 "x_time_domain_features#15", "x_analyse_window#260"),
         "x_analyse_window#123": "equivalent: order 0 compares the mesh line with itself, always above the floor",
         "x_analyse_window#263": "equivalent: the orders run over both signs, so f_m - k f_r and f_m + k f_r are the "

@@ -16,15 +16,17 @@ import numpy as np
 
 from drivetrain_model.cosimulation import Cosimulation
 from drivetrain_model.faults import ALL_FAULTS, Fault
-from drivetrain_model.parameters import DrivetrainConfig, SensorParameters
+from drivetrain_model.parameters import CurrentSensorParameters, DrivetrainConfig, SensorParameters
 from drivetrain_ros import topics
 from drivetrain_ros.waveform import Waveform
 from fault_detector_node.analysis import AnalysisSettings, WindowFeatures
 from fault_detector_node.classifier import FaultClassifier, Verdict
+from fault_detector_node.current_signature import CurrentSignature, current_signature
 from fault_detector_node.labels import FaultLabel
 from fault_detector_node.monitor import SpeedHistory, WindowMonitor
 
 OUTPUT_RATE = SensorParameters().output_rate
+CURRENT_RATE = CurrentSensorParameters().output_rate
 CHANNEL = topics.ACCELERATION_CHANNELS[1]  # pinion y, as the paper analyses
 WINDOW, OVERLAP = 1.0, 0.5  # [s], [-]: the detector node's defaults
 
@@ -46,6 +48,7 @@ class Recording:
     accel: np.ndarray  # (n,) pinion y at OUTPUT_RATE [m/s^2], noise free
     speed: np.ndarray  # (n,) pinion speed at OUTPUT_RATE [rad/s] (what motor/speed gives, finer)
     peak_mesh_force: float  # [N] the simulator's largest mesh force over the recording (reports only)
+    current: np.ndarray  # (n,) phase a's stator current at CURRENT_RATE [A], ideal probes
 
 
 def record(point: OperatingPoint, faults=ALL_FAULTS, seconds: float = 3.5, settle: float = 3.5,
@@ -65,7 +68,8 @@ def record(point: OperatingPoint, faults=ALL_FAULTS, seconds: float = 3.5, settl
         branch.advance(branch.blocks_of(transient))
         out = branch.advance(branch.blocks_of(seconds))
         speed = out.fine.pinion_speed.reshape(-1, decimation).mean(axis=1)
-        recordings.append(Recording(point, fault, out.samples[:, column], speed, float(out.fine.mesh_force.max())))
+        recordings.append(Recording(point, fault, out.samples[:, column], speed, float(out.fine.mesh_force.max()),
+                                    out.currents[:, 0]))
     return recordings
 
 
@@ -87,6 +91,19 @@ def monitor_events(accel: np.ndarray, speed: np.ndarray, monitor: WindowMonitor)
     history.add(Waveform(speed[:, None], OUTPUT_RATE, 0, topics.SPEED_CHANNELS, ("rad/s",), 0))
     block = Waveform(accel[:, None], OUTPUT_RATE, 0, (CHANNEL,), ("m/s^2",), 0)
     return monitor.add(block, history)
+
+
+def current_windows(recording: Recording, noise_std: float, rng: np.random.Generator) -> Iterator[CurrentSignature]:
+    """The current's signature over every window the detector would take of the recording (after its first, as
+    ``featurize``), with white probe noise of ``noise_std`` [A] drawn from ``rng``."""
+    current = recording.current + (rng.normal(0.0, noise_std, recording.current.shape) if noise_std else 0.0)
+    n, step = int(WINDOW * CURRENT_RATE), int(WINDOW * (1 - OVERLAP) * CURRENT_RATE)
+    ratio = OUTPUT_RATE / CURRENT_RATE  # speed samples per current sample
+    for first in range(step, current.shape[0] - n + 1, step):
+        fr = float(recording.speed[int(first * ratio):int((first + n) * ratio)].mean() / (2 * math.pi))
+        signature = current_signature(current[first:first + n], CURRENT_RATE, fr)
+        if signature is not None:
+            yield signature
 
 
 def featurize(recordings: list[Recording], snr_db: float, seed: int, classifier: FaultClassifier | None = None

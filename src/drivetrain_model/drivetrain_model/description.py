@@ -20,7 +20,7 @@ import yaml
 from .faults import (ALL_FAULTS, Fault, FaultType, FlankFractureGeometry, InteriorFatigueGeometry, RootCrackGeometry,
                      meshing_cases)
 from .geometry import ToothProfile
-from .parameters import DrivetrainConfig, SensorParameters
+from .parameters import CurrentSensorParameters, DrivetrainConfig, SensorParameters
 
 PRESETS = Path(__file__).with_name("presets")
 
@@ -50,6 +50,7 @@ class DrivetrainDescription:
     drivetrain: DrivetrainConfig = field(default_factory=DrivetrainConfig)
     sensor: SensorParameters = field(default_factory=SensorParameters)
     cracks: CrackGeometries = field(default_factory=CrackGeometries)
+    current_sensor: CurrentSensorParameters = field(default_factory=CurrentSensorParameters)
 
 
 def _build(kind, data: object, path: str, base=None):

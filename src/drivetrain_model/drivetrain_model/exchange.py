@@ -36,8 +36,8 @@ import numpy as np
 from .drivetrain import ACCELERATION_CHANNELS, BlockOutput, GearPair
 from .faults import Fault
 from .induction_motor import MotorModel, ShaftMeasurement
-from .parameters import DrivetrainConfig, LoadFluctuation, SensorParameters
-from .sensor import SensorChain
+from .parameters import CurrentSensorParameters, DrivetrainConfig, LoadFluctuation, SensorParameters
+from .sensor import CurrentProbes, SensorChain
 
 
 class ExchangeError(ValueError):
@@ -65,6 +65,8 @@ class TorqueBlock:
     first_step: int  # integration step of torque[0]
     torque: np.ndarray  # [N m] per integration step
     speed: np.ndarray  # [rad/s] the shaft speed at the end of each step, as the motor predicts it
+    currents: np.ndarray  # (m, 3) [A] the current probes' samples of phases a, b, c over the block; m may be 0
+    first_current_sample: int  # current stream index of currents[0]
 
     @property
     def index(self) -> int:
@@ -120,12 +122,16 @@ def _nothing_sampled(first_sample: int) -> tuple:
 class MotorExchange:
     """The motor's side: one block in flight, the next computed from its answer."""
 
-    def __init__(self, model: MotorModel, block_steps: int, run: int):
+    def __init__(self, model: MotorModel, block_steps: int, run: int,
+                 probes: CurrentSensorParameters = CurrentSensorParameters()):
+        """ValueError for a block, a run id or current probes that cannot be."""
         if block_steps < 1:
             raise ValueError(f"a block holds at least one step, got {block_steps}")
         if run <= 0:
             raise ValueError(f"a run id is a positive integer, got {run}")
         self.model, self.block_steps, self.run = model, block_steps, run
+        self.probes = CurrentProbes(1.0 / model.dt, probes)
+        self._next_current_sample = 0
         self.unanswered: TorqueBlock | None = None
 
     @property
@@ -149,7 +155,9 @@ class MotorExchange:
     def _compute(self, shaft: ShaftMeasurement | None) -> TorqueBlock:
         first = self.model.step_index
         out = self.model.advance(self.block_steps, shaft)
-        self.unanswered = TorqueBlock(self.run, first, out.torque, out.speed)
+        currents = self.probes.process(out.stator_currents)
+        self.unanswered = TorqueBlock(self.run, first, out.torque, out.speed, currents, self._next_current_sample)
+        self._next_current_sample += currents.shape[0]
         return self.unanswered
 
 

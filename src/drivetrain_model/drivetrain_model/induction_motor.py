@@ -38,14 +38,18 @@ MOTOR_STATE_SIZE = 7
 
 
 @inline_kernel
-def motor_derivatives(mp, psi_ds, psi_qs, psi_dr, psi_qr, u_ds, u_qs, omega_mech):
-    """d(psi)/dt of eq. (24) in the stationary frame, and the torque of eq. (26)."""
+def currents(mp, psi_ds, psi_qs, psi_dr, psi_qr):
+    """Eq. (25) solved for the currents: (i_ds, i_qs, i_dr, i_qr) [A] from the flux linkages."""
     ls, lr, lm = mp[M_LS], mp[M_LR], mp[M_LM]
     det = ls * lr - lm * lm
-    i_ds = (lr * psi_ds - lm * psi_dr) / det
-    i_qs = (lr * psi_qs - lm * psi_qr) / det
-    i_dr = (ls * psi_dr - lm * psi_ds) / det
-    i_qr = (ls * psi_qr - lm * psi_qs) / det
+    return ((lr * psi_ds - lm * psi_dr) / det, (lr * psi_qs - lm * psi_qr) / det,
+            (ls * psi_dr - lm * psi_ds) / det, (ls * psi_qr - lm * psi_qs) / det)
+
+
+@inline_kernel
+def motor_derivatives(mp, psi_ds, psi_qs, psi_dr, psi_qr, u_ds, u_qs, omega_mech):
+    """d(psi)/dt of eq. (24) in the stationary frame, and the torque of eq. (26)."""
+    i_ds, i_qs, i_dr, i_qr = currents(mp, psi_ds, psi_qs, psi_dr, psi_qr)
     omega_r = mp[M_P] * omega_mech
     d_ds = u_ds - mp[M_RS] * i_ds
     d_qs = u_qs - mp[M_RS] * i_qs
@@ -69,11 +73,12 @@ def motor_block(mp, ip, state, first_step, n, dt, speed, load, inertia, friction
     the motor's own torque against ``load`` and viscous ``friction``, plus a constant ``drift`` [rad/s^2]
     that spreads a correction over the block; with ``inertia`` = 0 it is held.
     Returns the torque per step, as the mean of its values at the start and end of the step (the best
-    constant stand-in for the torque over the step, which is how the gear model takes it), and the shaft
-    speed at the end of each step (predicted, or held).
+    constant stand-in for the torque over the step, which is how the gear model takes it), the shaft
+    speed at the end of each step (predicted, or held) and the stator current (i_ds, i_qs) there (n, 2).
     """
     torque = np.empty(n)
     speeds = np.empty(n)
+    stator = np.empty((n, 2))
     t_start = motor_torque(mp, state)
     rate = 1.0 / inertia if inertia > 0.0 else 0.0
     w = speed
@@ -102,8 +107,10 @@ def motor_block(mp, ip, state, first_step, n, dt, speed, load, inertia, friction
         t_end = motor_torque(mp, state)
         torque[k] = 0.5 * (t_start + t_end)
         speeds[k] = w
+        stator[k, 0], stator[k, 1], _, _ = currents(mp, state[S_PSI_DS], state[S_PSI_QS], state[S_PSI_DR],
+                                                    state[S_PSI_QR])
         t_start = t_end
-    return torque, speeds
+    return torque, speeds, stator
 
 
 def check_supply_frequency(inverter: InverterParameters, frequency: float) -> None:
@@ -140,10 +147,19 @@ class _BlockSummary:
     end_speed: float  # predicted
 
 
+def phase_currents(alpha_beta: np.ndarray) -> np.ndarray:
+    """Stator currents (n, 2) in the stationary frame -> the three phase currents (n, 3) a, b, c [A]: the
+    inverse of the amplitude-invariant Clarke transform the inverter's voltages go through."""
+    i_alpha, i_beta = alpha_beta[:, 0], alpha_beta[:, 1]
+    h = math.sqrt(3.0) / 2.0
+    return np.column_stack([i_alpha, -0.5 * i_alpha + h * i_beta, -0.5 * i_alpha - h * i_beta])
+
+
 @dataclass(frozen=True)
 class MotorBlock:
     torque: np.ndarray  # [N m] electromagnetic torque per step
     speed: np.ndarray  # [rad/s] shaft speed at the end of each step, as the motor sees it
+    stator_currents: np.ndarray  # (n, 3) [A] the phase currents a, b, c at the end of each step
 
 
 @dataclass
@@ -224,11 +240,11 @@ class MotorModel:
             start, load = last.end_speed, self._load
             drift = (shaft.speed - last.mean_speed) / (n * self.dt)
         inertia = 0.0 if self.pinion_inertia is None else self.motor.rotor_inertia + self.pinion_inertia
-        torque, speed = motor_block(self._mp, self._ip, self.state, self.step_index, n, self.dt, start, load,
-                                    inertia, friction, drift)
+        torque, speed, stator = motor_block(self._mp, self._ip, self.state, self.step_index, n, self.dt, start,
+                                            load, inertia, friction, drift)
         self._previous = _BlockSummary(block_mean(speed), float(speed[-1]))
         self.step_index += n
-        return MotorBlock(torque, speed)
+        return MotorBlock(torque, speed, phase_currents(stator))
 
 
 STALL_SLIP = 0.5  # [-] a slip this large is far beyond the breakdown slip (about 0.1 for Table 5's motor)

@@ -236,3 +236,24 @@ class SensorParameters:
             raise ValueError(f"the ADC needs a range >= 0 and 2..32 bits, got {self.adc_range}, {self.adc_bits}")
         if not 0 < self.keyphasor_width < 3.0:
             raise ValueError(f"keyphasor_width must lie in (0, 3) rad, got {self.keyphasor_width}")
+
+
+@dataclass(frozen=True)
+class CurrentSensorParameters:
+    """The motor's stator current probes, one per phase (motor/current): the phase currents filtered and sampled
+    as the accelerometers are (``sampling.AntiAliasedSampler``), plus white noise and an ADC of ``adc_bits`` over
+    +- ``adc_range`` (0: none)."""
+
+    output_rate: float = 20e3  # [Hz]
+    noise_std: float = 0.0  # [A] additive white noise
+    seed: int = 0  # of the noise
+    adc_range: float = 0.0  # [A] full scale +- adc_range; 0: no ADC
+    adc_bits: int = 16  # [-]
+
+    def __post_init__(self):
+        if not self.output_rate > 0:
+            raise ValueError(f"output rate must be positive, got {self.output_rate} Hz")
+        if self.noise_std < 0:
+            raise ValueError(f"current noise must be a non-negative standard deviation, got {self.noise_std} A")
+        if self.adc_range < 0 or not 2 <= self.adc_bits <= 32:
+            raise ValueError(f"the ADC needs a range >= 0 and 2..32 bits, got {self.adc_range}, {self.adc_bits}")

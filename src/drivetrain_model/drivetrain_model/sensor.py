@@ -1,4 +1,5 @@
-"""The measurement chain from the bearings to the samples: housing, mounting, accelerometer, ADC; and the key-phasor.
+"""The measurement chains: from the bearings to the accelerometer samples (housing, mounting, accelerometer, ADC),
+the key-phasor, and the motor's stator current probes.
 
 At the integration rate: each accelerometer senses its gear centre's acceleration (no housing modes: the bare
 bearing block, the paper's output) or the housing, driven by that bearing's force through a sum of structural
@@ -6,7 +7,7 @@ modes g s^2 / (s^2 + 2 zeta w s + w^2) (acceleration per force; g is the inverse
 resonance (base-excitation transmissibility (w^2 + 2 zeta w s) / (s^2 + 2 zeta w s + w^2)) and its sensitivity
 error. Each second-order section is the bilinear transform of the analog one with its natural frequency
 pre-warped, so that the digital resonance lies at the analog's frequency. Then the anti-aliasing decimation and
-white noise (``accelerometer.Accelerometer``), 1/f noise, and an ADC that rounds to its step 2 range / 2^bits
+white noise (``sampling.AntiAliasedSampler``), 1/f noise, and an ADC that rounds to its step 2 range / 2^bits
 and clips at its range.
 
 1/f noise: a sum of equal-variance first-order low-passed white noises with corners half a decade apart from
@@ -17,6 +18,9 @@ The key-phasor: a once-per-revolution pulse, high while the pinion's marker (pin
 faulty tooth's entry into mesh) is within ``keyphasor_width`` past the probe, sampled at the accelerometer's
 rate and delayed by the anti-aliasing filter's group delay, so that both describe the same instants.
 
+The current probes (``CurrentProbes``): the three phase currents through the same anti-aliasing decimation, white
+noise and an optional ADC; an ideal probe otherwise (no bandwidth limit below the filter's, no offset or gain error).
+
 Every part keeps its state between blocks: n steps then m steps give the samples of n + m steps.
 """
 from __future__ import annotations
@@ -26,9 +30,9 @@ import math
 import numpy as np
 from scipy import signal
 
-from .accelerometer import Accelerometer
+from .sampling import AntiAliasedSampler
 from .filters import first_order_bank, parallel_biquads
-from .parameters import SensorParameters, StructuralMode
+from .parameters import CurrentSensorParameters, SensorParameters, StructuralMode
 
 FLICKER_LOWEST = 1.0  # [Hz] lowest corner of the 1/f noise
 FLICKER_SPACING = math.sqrt(10.0)  # ratio of neighbouring corners
@@ -109,7 +113,8 @@ class SensorChain:
 
     def __init__(self, fine_rate: float, sensor: SensorParameters, channels: int):
         self.sensor = sensor
-        self.accelerometer = Accelerometer(fine_rate, sensor.output_rate, channels, sensor.noise_std, sensor.seed)
+        self.accelerometer = AntiAliasedSampler(fine_rate, sensor.output_rate, channels, sensor.noise_std,
+                                                sensor.seed)
         self._housing = (_ParallelSections([housing_mode_sos(m, fine_rate) for m in sensor.housing_modes], channels)
                          if sensor.housing_modes else None)
         sensitivity = 1.0 + sensor.sensitivity_error
@@ -154,3 +159,22 @@ class SensorChain:
         self._angles = delayed[delayed.shape[0] - self._delay:] if self._delay else self._angles
         keyphasor = (np.mod(picked, 2.0 * math.pi) < self.sensor.keyphasor_width).astype(float)
         return samples, keyphasor
+
+
+class CurrentProbes:
+    """The stator current samples of the three phases from the motor's integration-step phase currents."""
+
+    def __init__(self, fine_rate: float, probes: CurrentSensorParameters):
+        self.probes = probes
+        self.sampler = AntiAliasedSampler(fine_rate, probes.output_rate, 3, probes.noise_std, probes.seed)
+
+    @property
+    def decimation(self) -> int:
+        return self.sampler.decimation
+
+    def process(self, phase_currents: np.ndarray) -> np.ndarray:
+        """Integration-step phase currents (n, 3) -> current samples (m, 3) [A]."""
+        samples = self.sampler.process(phase_currents)
+        if self.probes.adc_range:
+            samples = quantise(samples, self.probes.adc_range, self.probes.adc_bits)
+        return samples

@@ -31,6 +31,12 @@ def rotor_speed(speed: np.ndarray, rate: float, first_sample: int, run: int):
                            _stamp_ns(first_sample, rate), "motor_shaft", run))
 
 
+def stator_current(currents: np.ndarray, rate: float, first_sample: int, run: int):
+    """motor/current: (m, 3) phase current samples a, b, c [A] from stream index ``first_sample``."""
+    return to_msg(Waveform(currents, rate, first_sample, topics.CURRENT_CHANNELS, ("A",) * 3,
+                           _stamp_ns(first_sample, rate), "motor_stator", run))
+
+
 def fault_state(fault_type: str, stage: int, first_sample: int, stamp_ns: int) -> FaultState:
     """gear/fault_state: the fault simulated from accelerometer sample ``first_sample`` on."""
     msg = FaultState(fault_type=fault_type, stage=stage, first_sample_index=first_sample)

@@ -13,6 +13,7 @@ from .qos import EXCHANGE, STATE, STREAM
 
 MOTOR_TORQUE = "motor/torque"  # WaveformBlock, electromagnetic torque [N*m] per integration step
 MOTOR_SPEED = "motor/speed"  # WaveformBlock, rotor speed [rad/s] at 1 kHz
+MOTOR_CURRENT = "motor/current"  # WaveformBlock, stator phase currents [A] at the current probes' rate
 MOTOR_JOINT_STATE = "motor/joint_state"  # sensor_msgs/JointState of the motor shaft
 # WaveformBlock, one sample per torque block: the block's mean pinion speed [rad/s] and mesh torque [N*m]
 GEAR_SHAFT_SPEED = "gear/shaft_speed"
@@ -31,6 +32,7 @@ ACCELERATION_CHANNELS = ("pinion_accel_x", "pinion_accel_y", "gear_accel_x", "ge
 SHAFT_CHANNELS = ("pinion_speed", "pinion_mesh_torque")  # [rad/s], [N*m]
 TORQUE_CHANNELS = ("electromagnetic_torque",)  # [N*m]
 SPEED_CHANNELS = ("rotor_speed",)  # [rad/s]
+CURRENT_CHANNELS = ("phase_a_current", "phase_b_current", "phase_c_current")  # [A]
 KEYPHASOR_CHANNELS = ("pinion_keyphasor",)  # [1]
 
 
@@ -48,6 +50,7 @@ class Topic:
 GRAPH_TOPICS = {topic.name: topic for topic in (
     Topic(MOTOR_TORQUE, "drivetrain_interfaces/msg/WaveformBlock", EXCHANGE),
     Topic(MOTOR_SPEED, "drivetrain_interfaces/msg/WaveformBlock", STREAM),
+    Topic(MOTOR_CURRENT, "drivetrain_interfaces/msg/WaveformBlock", STREAM),
     Topic(MOTOR_JOINT_STATE, "sensor_msgs/msg/JointState", 100),
     Topic(GEAR_SHAFT_SPEED, "drivetrain_interfaces/msg/WaveformBlock", EXCHANGE),
     Topic(GEAR_ACCELERATION, "drivetrain_interfaces/msg/WaveformBlock", STREAM),

@@ -223,8 +223,9 @@ def sideband_levels_db(spectrum: AmplitudeSpectrum, centre: float, fr: float, or
             for k in range(1, orders + 1) for sign in (-1, 1)}
 
 
-def _local_floor(spectrum: AmplitudeSpectrum, fm: float, fr: float, orders: int) -> float:
-    """Median amplitude between the lines around f_m (every f_m + k f_r line and its lobe excluded)."""
+def local_floor(spectrum: AmplitudeSpectrum, fm: float, fr: float, orders: int) -> float:
+    """Median amplitude between the lines around f_m (every f_m + k f_r line and its lobe excluded), or around any
+    other centre line fm (the motor current's supply line)."""
     f = spectrum.frequencies
     band = np.abs(f - fm) <= (orders + 1) * fr
     distance_to_line = np.abs((f - fm) / fr - np.round((f - fm) / fr)) * fr
@@ -304,8 +305,8 @@ def analyse_window(samples: np.ndarray, sample_rate: float, shaft_frequency: flo
     levels = sideband_levels_db(spectrum, fm, fr, orders)
     second = sideband_levels_db(spectrum, 2 * fm, fr, orders) if 2 * fm + orders * fr < sample_rate / 2 else {}
     mesh_line = spectrum.line(fm)
-    local_floor = _local_floor(spectrum, fm, fr, orders)
-    floor = local_floor * 10 ** (settings.floor_margin_db / 20)
+    noise = local_floor(spectrum, fm, fr, orders)
+    floor = noise * 10 ** (settings.floor_margin_db / 20)
     extent = 0
     for k in range(1, orders + 1):
         if min(spectrum.line(fm - k * fr), spectrum.line(fm + k * fr)) > floor:
@@ -330,7 +331,7 @@ def analyse_window(samples: np.ndarray, sample_rate: float, shaft_frequency: flo
         second_mesh_level=spectrum.line(2 * fm) if 2 * fm < sample_rate / 2 else float("nan"),
         sideband_levels_db=levels, second_sideband_levels_db=second, sideband_extent=extent,
         sidebands_exceed_mesh=max(spectrum.line(fm + k * fr) for k in levels) > mesh_line,
-        mesh_above_floor_db=20.0 * np.log10(mesh_line / local_floor),
+        mesh_above_floor_db=20.0 * np.log10(mesh_line / noise),
         inverter_lines=inverter, fm4=fourth_moment_ratio(difference),
         na4=fourth_moment_ratio(residual, baseline.residual_variance if baseline else None),
         phase_area_ratio=ratio,

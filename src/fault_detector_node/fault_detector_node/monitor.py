@@ -20,40 +20,44 @@ from .analysis import (MIN_WINDOW_SAMPLES, AnalysisSettings, Baseline, SpeedFit,
                        analyse_window, learn_baseline, speed_fit)
 from .baseline import FeatureBaseline, MachineBaseline, learn_machine_baseline
 from .classifier import FaultClassifier, Verdict
+from .current_signature import CurrentSignature, current_signature
 from .labels import VerdictKind
 from .order_tracking import order_tracked
 
 
-class SpeedHistory:
-    """The last seconds of the motor's speed stream, to look up a window's mean shaft frequency.
+class StreamHistory:
+    """The last seconds of one channel of a stream (the motor's speed, a stator current), to look up what it did
+    over a window.
 
     It holds one run's stream (a new run id starts it again) in time order: a block that starts before the
     last one ended also starts it again, and at most ``max_blocks`` blocks are kept whatever their stamps say.
     """
 
-    def __init__(self, keep: float = 30.0, max_blocks: int = 12000):
-        self.keep, self.max_blocks = keep, max_blocks
-        self._blocks = []  # (time of first sample [s], rate, samples [rad/s])
+    def __init__(self, name: str, keep: float = 30.0, max_blocks: int = 12000, channel: int = 0):
+        self.name, self.keep, self.max_blocks, self.channel = name, keep, max_blocks, channel
+        self._blocks = []  # (time of first sample [s], rate, samples)
         self._run: int | None = None
 
     def __len__(self) -> int:
         return len(self._blocks)
 
     def add(self, block) -> str:
-        """Take one validated speed block; returns what was wrong with it in words ("" when nothing)."""
+        """Take one validated block; returns what was wrong with it in words ("" when nothing)."""
         start = block.first_sample_index / block.sample_rate
         problem = ""
         if block.run_id != self._run:
             if self._run is not None:
-                problem = f"speed stream of run {block.run_id} after run {self._run}: speed history restarts"
+                problem = (f"{self.name} stream of run {block.run_id} after run {self._run}: {self.name} history "
+                           "restarts")
             self._blocks, self._run = [], block.run_id
         elif self._blocks:
             last_start, last_rate, last = self._blocks[-1]
             end = last_start + last.shape[0] / last_rate
             if start < end - 0.5 / block.sample_rate:
-                problem = (f"speed stream went back from {end:.3f} s to {start:.3f} s: speed history restarts")
+                problem = (f"{self.name} stream went back from {end:.3f} s to {start:.3f} s: {self.name} history "
+                           "restarts")
                 self._blocks = []
-        self._blocks.append((start, block.sample_rate, block.samples[:, 0]))
+        self._blocks.append((start, block.sample_rate, block.samples[:, self.channel]))
         while self._blocks and (self._blocks[-1][0] - self._blocks[0][0] > self.keep
                                 or len(self._blocks) > self.max_blocks):
             self._blocks.pop(0)
@@ -66,8 +70,8 @@ class SpeedHistory:
         return self._blocks[first:bisect.bisect_left(self._blocks, t1, key=lambda b: b[0]) + 1]
 
     def samples(self, t0: float, t1: float) -> tuple[np.ndarray, np.ndarray]:
-        """(times [s], speeds [rad/s]) of the speed samples that cover [t0, t1]: those inside, the last at or before
-        t0 and the first at or after t1 (where there are such)."""
+        """(times [s], values) of the samples that cover [t0, t1]: those inside, the last at or before t0 and the
+        first at or after t1 (where there are such)."""
         blocks = self._around(t0, t1)
         if not blocks:
             return np.empty(0), np.empty(0)
@@ -76,6 +80,26 @@ class SpeedHistory:
         first, last = np.searchsorted(t, t0, "right") - 1, np.searchsorted(t, t1, "left") + 1
         keep = slice(max(first, 0), min(last, t.shape[0]))
         return t[keep], w[keep]
+
+    def window(self, t0: float, t1: float) -> tuple[np.ndarray, float] | None:
+        """(the samples in [t0, t1), their rate) where the stream covers that span at one rate without a gap;
+        None where it does not (yet)."""
+        blocks = [b for b in self._around(t0, t1) if b[0] < t1 and b[0] + b[2].shape[0] / b[1] > t0]
+        if not blocks or any(rate != blocks[0][1] for _, rate, _ in blocks):
+            return None
+        rate = blocks[0][1]
+        t = np.concatenate([start + np.arange(samples.shape[0]) / rate for start, _, samples in blocks])
+        inside = (t >= t0 - 0.5 / rate) & (t < t1 - 0.5 / rate)
+        if np.count_nonzero(inside) != int(round((t1 - t0) * rate)):
+            return None
+        return np.concatenate([samples for _, _, samples in blocks])[inside], rate
+
+
+class SpeedHistory(StreamHistory):
+    """The motor's speed stream, to look up a window's mean shaft frequency and its speed samples."""
+
+    def __init__(self, keep: float = 30.0, max_blocks: int = 12000):
+        super().__init__("speed", keep, max_blocks)
 
     def shaft_frequency(self, t0: float, t1: float) -> float | None:
         """Mean shaft frequency [Hz] over [t0, t1), if the speed samples cover most of it."""
@@ -136,6 +160,7 @@ class MonitorEvent:
     unjudged: str = ""  # why the window cannot be judged (the speed is changing, ...); "" when it can
     signals: Optional[dict] = None  # analyse_window's spectrum, TSA, velocity and displacement; None if unanalysable
     learned: Optional[MachineBaseline] = None  # the machine's baseline, complete with this window
+    current: Optional[CurrentSignature] = None  # the stator current's sidebands over the window; None without it
 
 
 def report_fields(event: MonitorEvent) -> dict:
@@ -152,7 +177,19 @@ def report_fields(event: MonitorEvent) -> dict:
         "sideband_extent": features.sideband_extent, "rms": features.rms, "kurtosis": features.kurtosis,
         "crest_factor": features.crest_factor, "fm4": features.fm4, "na4": features.na4,
         "phase_area_ratio": features.phase_area_ratio, "summary": verdict.summary,
+        **current_fields(event.current),
     }
+
+
+def current_fields(signature: CurrentSignature | None) -> dict:
+    """The current's evidence under FaultReport's field names (no numbers without a current stream)."""
+    if signature is None:
+        return {"supply_frequency": float("nan"), "current_sideband_orders": [], "current_sideband_levels_db": [],
+                "current_floor_db": float("nan")}
+    orders = sorted(signature.sideband_levels_db)
+    return {"supply_frequency": signature.supply_frequency, "current_sideband_orders": orders,
+            "current_sideband_levels_db": [float(signature.sideband_levels_db[k]) for k in orders],
+            "current_floor_db": signature.floor_db}
 
 
 PHASE_POINTS = 2000  # at most, of a window's phase portrait in its view
@@ -220,9 +257,9 @@ class WindowMonitor:
         self._buffer_start = 0  # stream index of _buffer[0]
         self._next_index = None
 
-    def add(self, block, speed: SpeedHistory) -> list[MonitorEvent]:
-        """Feed one validated Waveform, with the speed stream so far; returns what happened (problems and
-        reports)."""
+    def add(self, block, speed: SpeedHistory, current: StreamHistory | None = None) -> list[MonitorEvent]:
+        """Feed one validated Waveform, with the speed stream so far and a phase current's (None: no current
+        stream); returns what happened (problems and reports)."""
         events = []
         if self.channel not in block.channel_names:
             return [MonitorEvent(problem=f"block has no channel {self.channel!r} (it has "
@@ -262,7 +299,11 @@ class WindowMonitor:
             start = self._buffer_start
             t0 = start / self.rate
             fr = speed.shaft_frequency(t0, t0 + self.window)
-            events.append(self._analyse(samples, start, n, fr, lambda: speed.samples(t0, t0 + self.window)))
+            event = self._analyse(samples, start, n, fr, lambda: speed.samples(t0, t0 + self.window))
+            covered = current.window(t0, t0 + self.window) if current is not None else None
+            if covered is not None and event.report[0].shaft_frequency > 0:
+                event.current = current_signature(*covered, event.report[0].shaft_frequency)
+            events.append(event)
             self._buffer = self._buffer[step:]
             self._buffer_start += step
         return events

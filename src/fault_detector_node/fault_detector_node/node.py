@@ -19,11 +19,12 @@ from .baseline import MachineBaseline
 from .classifier import DEFAULT_MODEL, FaultClassifier, ModelError
 from .labels import VerdictKind
 from .machine import read_nameplate
-from .monitor import SpeedHistory, WindowMonitor, report_fields, view_fields
+from .monitor import SpeedHistory, StreamHistory, WindowMonitor, report_fields, view_fields
 
 DESCRIPTION = """fault_detector_node: sideband, time-synchronous-average and phase-portrait diagnostics of
 the gear accelerometer stream (gear/acceleration), with the shaft speed from motor/speed (estimated from the
-signal when there is none).
+signal when there is none), and the stator current's f_1 +- k f_r sidebands (motor/current, phase a) over the
+same windows as a second evidence stream.
 
 Publishes drivetrain_interfaces/FaultReport on detector/report, what each window showed (spectrum around f_m,
 TSA, phase portrait) as drivetrain_interfaces/WindowView on detector/window, and diagnostic_msgs/DiagnosticArray on
@@ -60,7 +61,7 @@ class FaultDetectorNode(Node):
                          "29 Hz apart", low=0.2, high=10.0, read_only=True)
         overlap = declare(self, "window_overlap", 0.5, "Overlap of consecutive windows [-]", low=0.0, high=0.9,
                           read_only=True)
-        channel = declare(self, "channel", topics.ACCELERATION_CHANNELS[1], "Accelerometer channel to analyse",
+        channel = declare(self, "channel", topics.ACCELERATION_CHANNELS[1], "AntiAliasedSampler channel to analyse",
                           read_only=True)
         drivetrain = declare(self, "drivetrain", "paper", "The monitored drivetrain: a packaged preset "
                              "(paper, ...) or a description file; its tooth counts, pole pairs and carrier tell "
@@ -90,6 +91,7 @@ class FaultDetectorNode(Node):
         self.create_service(Trigger, "~/declare_healthy", self._declare_healthy)
         self.create_service(Trigger, "~/save_baseline", self._save_baseline)
         self._speed = SpeedHistory()
+        self._current = StreamHistory("current", keep=2 * window + 5.0)  # phase a: the current's evidence
         self._report_pub = self.create_publisher(FaultReport, topics.DETECTOR_REPORT,
                                                  topics.GRAPH_TOPICS[topics.DETECTOR_REPORT].qos)
         self._view_pub = self.create_publisher(WindowView, topics.DETECTOR_WINDOW,
@@ -99,6 +101,8 @@ class FaultDetectorNode(Node):
                                  topics.GRAPH_TOPICS[topics.GEAR_ACCELERATION].qos)
         self.create_subscription(WaveformBlock, topics.MOTOR_SPEED, self._on_speed,
                                  topics.GRAPH_TOPICS[topics.MOTOR_SPEED].qos)
+        self.create_subscription(WaveformBlock, topics.MOTOR_CURRENT, self._on_current,
+                                 topics.GRAPH_TOPICS[topics.MOTOR_CURRENT].qos)
         self._stale_after = max(STALE_AFTER, 2 * window)
         self._last_accel = time.monotonic()
         self._log_once = ProblemLog(self.get_logger().warning)
@@ -139,6 +143,14 @@ class FaultDetectorNode(Node):
         if problem:
             self._trouble(problem)
 
+    def _on_current(self, msg: WaveformBlock) -> None:
+        try:
+            problem = self._current.add(from_msg(msg, expected_names=topics.CURRENT_CHANNELS))
+        except MalformedWaveform as error:
+            problem = f"malformed current block ignored: {error}"
+        if problem:
+            self._trouble(problem)
+
     def _on_accel(self, msg: WaveformBlock) -> None:
         try:
             block = from_msg(msg)
@@ -146,7 +158,7 @@ class FaultDetectorNode(Node):
             self._trouble(f"malformed accelerometer block ignored: {error}")
             return
         self._last_accel = time.monotonic()
-        for event in self._monitor.add(block, self._speed):
+        for event in self._monitor.add(block, self._speed, self._current):
             if event.problem:
                 self._trouble(event.problem)
             if event.report is not None:
@@ -193,12 +205,21 @@ class FaultDetectorNode(Node):
             "sideband_extent": features.sideband_extent, "fm4": features.fm4, "na4": features.na4,
             "phase_area_ratio": features.phase_area_ratio,
             "entry_transient_deficit": features.entry_transient_deficit,
-            "window_first_sample_index": event.window_start},
+            "window_first_sample_index": event.window_start, **current_diagnostics(event.current)},
             stamp=msg.header.stamp)
 
     def _trouble(self, text: str) -> None:
         self._log_once(text)
         self._diagnostics.publish(WARN, text, {})
+
+
+def current_diagnostics(signature) -> dict:
+    """The current's evidence among the diagnostic values (none without a current stream)."""
+    if signature is None:
+        return {}
+    first = {f"current_sideband_{'lower' if k < 0 else 'upper'}_db": level
+             for k, level in signature.sideband_levels_db.items() if abs(k) == 1}
+    return {"supply_frequency_hz": signature.supply_frequency, **first, "current_floor_db": signature.floor_db}
 
 
 def main(argv=None):

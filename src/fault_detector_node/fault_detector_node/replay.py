@@ -1,7 +1,7 @@
 """replay_bag: run the detector over a recorded bag, offline, without DDS.
 
-The same WindowMonitor as the live node, fed with the bag's gear/acceleration and motor/speed in log-time
-order: deterministic, and as fast as the analysis goes. Writes the reports as JSON lines (--out) and prints a
+The same WindowMonitor as the live node, fed with the bag's gear/acceleration, motor/speed and motor/current in
+log-time order: deterministic, and as fast as the analysis goes. Writes the reports as JSON lines (--out) and prints a
 summary table with the bag's own ground truth (gear/fault_state). A damaged bag is read as far as it goes
 and its problems are printed; nothing raises a traceback at the user.
 """
@@ -21,10 +21,11 @@ from .baseline import MachineBaseline
 from .classifier import DEFAULT_MODEL, FaultClassifier, ModelError
 from .labels import FaultLabel, VerdictKind
 from .machine import nameplate_of, read_nameplate
-from .monitor import SpeedHistory, WindowMonitor, report_fields
+from .monitor import SpeedHistory, StreamHistory, WindowMonitor, report_fields
 
 ACCEL = topics.absolute(topics.GEAR_ACCELERATION)
 SPEED = topics.absolute(topics.MOTOR_SPEED)
+CURRENT = topics.absolute(topics.MOTOR_CURRENT)
 TRUTH = topics.absolute(topics.GEAR_FAULT_STATE)
 DRIVETRAIN = topics.absolute(topics.GEAR_DRIVETRAIN)
 DEFAULT_CHANNEL = topics.ACCELERATION_CHANNELS[1]
@@ -50,8 +51,9 @@ def replay(path: str, window: float = 1.0, overlap: float = 0.5, channel: str = 
     classifier = FaultClassifier.load(model)
     monitor = None  # made at the first accelerometer block, when the bag's description has been read
     speed = SpeedHistory()
+    current = StreamHistory("current", keep=2 * window + 5.0)
     reports, truth = [], []
-    expected = {name: topics.GRAPH_TOPICS[topics.relative(name)].msgtype for name in (ACCEL, SPEED, TRUTH)}
+    expected = {name: topics.GRAPH_TOPICS[topics.relative(name)].msgtype for name in (ACCEL, SPEED, CURRENT, TRUTH)}
     for n, item in enumerate(read_messages(path, bag)):
         if progress is not None and n % 200 == 0:
             progress(n, item.log_time_ns)
@@ -70,15 +72,15 @@ def replay(path: str, window: float = 1.0, overlap: float = 0.5, channel: str = 
             except ValueError as error:
                 bag.problems.append(f"{DRIVETRAIN}: {error}; analysed as the paper machine")
             continue
-        if item.topic not in (ACCEL, SPEED):
+        if item.topic not in (ACCEL, SPEED, CURRENT):
             continue
         try:
-            block = from_msg(item.message)
+            block = from_msg(item.message, expected_names=topics.CURRENT_CHANNELS if item.topic == CURRENT else None)
         except MalformedWaveform as error:
             bag.problems.append(f"malformed {item.topic} block at {item.log_time_ns} ns skipped: {error}")
             continue
-        if item.topic == SPEED:
-            problem = speed.add(block)
+        if item.topic in (SPEED, CURRENT):
+            problem = (speed if item.topic == SPEED else current).add(block)
             if problem:
                 bag.problems.append(problem)
             continue
@@ -88,7 +90,7 @@ def replay(path: str, window: float = 1.0, overlap: float = 0.5, channel: str = 
                 monitor.use_baseline(baseline)
             if declare_healthy:
                 monitor.declare_healthy(declare_healthy)
-        for event in monitor.add(block, speed):
+        for event in monitor.add(block, speed, current if len(current) else None):
             learned = event.learned or learned
             if event.problem:
                 bag.problems.append(event.problem)
@@ -129,11 +131,14 @@ def detected_label(report: dict) -> str:
 
 
 def print_summary(result: ReplayResult, out=sys.stdout) -> None:
-    print(f"{'t [s]':>6}  {'true fault':<33} {'detector':<34} {'max SB [dB]':>11} {'FM4':>7} {'phase':>6}", file=out)
+    print(f"{'t [s]':>6}  {'true fault':<33} {'detector':<34} {'max SB [dB]':>11} {'FM4':>7} {'phase':>6} "
+          f"{'I f1+-fr [dB]':>13}", file=out)
     for r in result.reports:
+        first = [level for k, level in zip(r["current_sideband_orders"], r["current_sideband_levels_db"])
+                 if abs(k) == 1]
         print(f"{r['time_s']:6.1f}  {window_truth(r, result.truth):<33} "
               f"{detected_label(r):<34} {max(r['sideband_levels_db'], default=float('nan')):11.1f} {r['fm4']:7.1f} "
-              f"{r['phase_area_ratio']:6.2f}",
+              f"{r['phase_area_ratio']:6.2f} {max(first, default=float('nan')):13.1f}",
               file=out)
     print(f"{len(result.reports)} windows from {result.bag.messages} messages of {result.bag.path}", file=out)
     for problem in result.bag.problems:

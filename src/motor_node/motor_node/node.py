@@ -35,12 +35,13 @@ from drivetrain_ros.waveform import MalformedWaveform, Waveform, from_msg, to_ms
 DESCRIPTION = """motor_node: SPWM V/f inverter feeding a dq induction motor (by default Table 5 of the paper).
 
 Publishes the electromagnetic torque per integration step (motor/torque), the rotor speed at 1 kHz
-(motor/speed), sensor_msgs/JointState (motor/joint_state), the simulated clock (/clock) and /diagnostics;
+(motor/speed), the stator phase currents at the current probes' rate (motor/current, 20 kHz by default),
+sensor_msgs/JointState (motor/joint_state), the simulated clock (/clock) and /diagnostics;
 takes the shaft's mean speed and mesh torque over each block from gear_sim_node (gear/shaft_speed).
 
 Parameters: drivetrain (a packaged preset or a description file: the motor, the inverter, the integration
-rate; fixed at start), supply_frequency [Hz] (runtime changes ramp), supply_profile ('t0:f0, t1:f1, ...' s:Hz,
-a setpoint over time: ramps and sweeps), block_duration [s], real_time_factor (1.0
+rate, the current probes; fixed at start), supply_frequency [Hz] (runtime changes ramp), supply_profile
+('t0:f0, t1:f1, ...' s:Hz, a setpoint over time: ramps and sweeps), block_duration [s], real_time_factor (1.0
 paces to the wall clock, 0 runs as fast as the exchange allows), joint_state_rate [Hz]."""
 
 SPEED_DECIMATION_RATE = 1000.0  # [Hz] of motor/speed
@@ -58,9 +59,10 @@ class MotorNode(Node):
         name = declare(self, "drivetrain", "paper", "The drivetrain: a packaged preset (paper, ...) or a "
                        "description file; gives the motor, the inverter and the integration rate", read_only=True)
         try:
-            config = load_description(name).drivetrain
+            description = load_description(name)
         except DescriptionError as error:
             raise StartupRefused(error) from None
+        config = description.drivetrain
         inverter = config.inverter
         supply = declare(self, "supply_frequency", inverter.rated_frequency, "Inverter output frequency "
                          f"setpoint [Hz]; changes ramp at {inverter.frequency_ramp:g} Hz/s", low=0.0,
@@ -88,7 +90,12 @@ class MotorNode(Node):
             raise StartupRefused(error) from None
         block_steps = max(1, int(round(block * rate)))
         # a fresh id for every start, so that the gear side knows a restart for one (see drivetrain_model.exchange)
-        self._exchange = MotorExchange(model, block_steps, secrets.randbelow(2**63 - 1) + 1)
+        try:
+            self._exchange = MotorExchange(model, block_steps, secrets.randbelow(2**63 - 1) + 1,
+                                           description.current_sensor)
+        except ValueError as error:
+            raise StartupRefused(f"current_sensor: {error}") from None
+        self._current_rate = description.current_sensor.output_rate
         self._rate = rate
         self._speed_every = max(1, int(round(rate / SPEED_DECIMATION_RATE)))
         self._joint_every = max(1, int(round(1.0 / (joint_rate * block_steps / rate))))
@@ -96,6 +103,8 @@ class MotorNode(Node):
                                                  topics.GRAPH_TOPICS[topics.MOTOR_TORQUE].qos)
         self._speed_pub = self.create_publisher(WaveformBlock, topics.MOTOR_SPEED,
                                                 topics.GRAPH_TOPICS[topics.MOTOR_SPEED].qos)
+        self._current_pub = self.create_publisher(WaveformBlock, topics.MOTOR_CURRENT,
+                                                  topics.GRAPH_TOPICS[topics.MOTOR_CURRENT].qos)
         self._joint_pub = self.create_publisher(JointState, topics.MOTOR_JOINT_STATE, 10)
         self._clock_pub = self.create_publisher(ClockMsg, topics.CLOCK, 10) if self._publishes_clock else None
         self._diagnostics = DiagnosticsPublisher(self, "induction_motor")
@@ -168,6 +177,9 @@ class MotorNode(Node):
             joint.header.stamp = clock.clock
             joint.header.frame_id = "motor_shaft"
             self._joint_pub.publish(joint)
+        if block.currents.shape[0]:
+            self._current_pub.publish(streams.stator_current(block.currents, self._current_rate,
+                                                             block.first_current_sample, block.run))
         speed_first, speed = block.speed_samples(self._speed_every)
         if speed.size:
             self._speed_pub.publish(streams.rotor_speed(speed, self._rate / self._speed_every, speed_first,

@@ -99,3 +99,9 @@ cracks:
     gamma: 1.1693705988362009
     h0: 0.0045
     d9: 0.0088
+current_sensor:
+  output_rate: 20000.0
+  noise_std: 0.0
+  seed: 0
+  adc_range: 0.0
+  adc_bits: 16

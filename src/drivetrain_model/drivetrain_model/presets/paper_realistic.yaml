@@ -29,3 +29,8 @@ sensor:
     - {natural_frequency: 1450.0, damping_ratio: 0.04, gain: 0.02}
     - {natural_frequency: 3400.0, damping_ratio: 0.03, gain: 0.05}
     - {natural_frequency: 6200.0, damping_ratio: 0.02, gain: 0.03}
+current_sensor:                  # a closed-loop Hall current transducer per phase and a 16-bit ADC
+  noise_std: 0.05                # 0.1 % of a 50 A transducer's nominal current, white
+  adc_range: 100.0
+  adc_bits: 16
+  seed: 1

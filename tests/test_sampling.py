@@ -1,10 +1,10 @@
-"""The accelerometer model: rates it can give, its anti-aliasing filter, block-wise processing, seeded noise."""
+"""A sensor's sampling: rates it can give, its anti-aliasing filter, block-wise processing, seeded noise."""
 import math
 
 import numpy as np
 import pytest
 
-from drivetrain_model.accelerometer import (PASSBAND, Accelerometer, allowed_output_rates, lowest_output_rate,
+from drivetrain_model.sampling import (PASSBAND, AntiAliasedSampler, allowed_output_rates, lowest_output_rate,
                                             output_rate_problem)
 
 FINE = 100e3  # [Hz]
@@ -30,32 +30,32 @@ def test_the_output_rates_that_carry_the_inverter_line():
 
 def test_rates_and_noise_it_cannot_work_with_are_refused():
     with pytest.raises(ValueError, match="must divide"):
-        Accelerometer(FINE, 30e3, 4)
+        AntiAliasedSampler(FINE, 30e3, 4)
     with pytest.raises(ValueError, match="must divide"):
-        Accelerometer(FINE, 200e3, 4)
+        AntiAliasedSampler(FINE, 200e3, 4)
     with pytest.raises(ValueError, match="non-negative"):
-        Accelerometer(FINE, 20e3, 4, noise_std=-1.0)
+        AntiAliasedSampler(FINE, 20e3, 4, noise_std=-1.0)
 
 
 def test_at_the_integration_rate_the_samples_pass_unchanged():
     fine = np.random.default_rng(2).normal(size=(1000, 2))
-    sensor = Accelerometer(FINE, FINE, 2)
+    sensor = AntiAliasedSampler(FINE, FINE, 2)
     assert sensor.decimation == 1
     np.testing.assert_array_equal(sensor.process(fine), fine)
 
 
 def test_the_passband_is_flat_to_0_4_of_the_output_rate_and_the_stopband_80_db_down():
     for frequency in (3e3, 7.9e3):
-        out = Accelerometer(FINE, 20e3, 1).process(tone(frequency))[2000:, 0]
+        out = AntiAliasedSampler(FINE, 20e3, 1).process(tone(frequency))[2000:, 0]
         amplitude = math.sqrt(2 * np.mean(out ** 2))
         assert amplitude == pytest.approx(1.0, abs=1e-3), frequency
     for frequency in (10.5e3, 12e3, 30e3):  # would fold into the band below 10 kHz
-        out = Accelerometer(FINE, 20e3, 1).process(tone(frequency))[2000:, 0]
+        out = AntiAliasedSampler(FINE, 20e3, 1).process(tone(frequency))[2000:, 0]
         assert np.abs(out).max() < 1e-4, frequency
 
 
 def test_the_output_keeps_every_decimation_th_filtered_sample():
-    sensor = Accelerometer(FINE, 20e3, 1)
+    sensor = AntiAliasedSampler(FINE, 20e3, 1)
     assert sensor.decimation == 5
     assert len(sensor.taps) % 2 == 1 and np.allclose(sensor.taps, sensor.taps[::-1])
     assert sensor.taps.sum() == pytest.approx(1.0, abs=1e-3)
@@ -69,21 +69,21 @@ def test_the_output_keeps_every_decimation_th_filtered_sample():
 def test_accelerometer_in_blocks_equals_one_long_run_and_noise_is_seeded():
     rng = np.random.default_rng(1)
     fine = rng.normal(size=(10000, 4))
-    whole = Accelerometer(100e3, 20e3, 4).process(fine)
-    sensor = Accelerometer(100e3, 20e3, 4)
+    whole = AntiAliasedSampler(100e3, 20e3, 4).process(fine)
+    sensor = AntiAliasedSampler(100e3, 20e3, 4)
     parts = np.concatenate([sensor.process(fine[a:b]) for a, b in ((0, 3), (3, 4001), (4001, 10000))])
     np.testing.assert_allclose(parts, whole, rtol=1e-12, atol=1e-15)
     assert whole.shape == (2000, 4)
-    noisy = [Accelerometer(100e3, 20e3, 4, noise_std=0.5, seed=7).process(fine) for _ in range(2)]
+    noisy = [AntiAliasedSampler(100e3, 20e3, 4, noise_std=0.5, seed=7).process(fine) for _ in range(2)]
     np.testing.assert_array_equal(noisy[0], noisy[1])
     assert np.std(noisy[0] - whole) == pytest.approx(0.5, rel=0.05)
 
 
 def test_accelerometer_filter_rejects_what_would_alias():
-    sensor = Accelerometer(100e3, 20e3, 1)
+    sensor = AntiAliasedSampler(100e3, 20e3, 1)
     t = np.arange(100000) / 100e3
     aliased = sensor.process(np.sin(2 * math.pi * 12e3 * t)[:, None])  # would fold to 8 kHz
-    passed = Accelerometer(100e3, 20e3, 1).process(np.sin(2 * math.pi * 3e3 * t)[:, None])
+    passed = AntiAliasedSampler(100e3, 20e3, 1).process(np.sin(2 * math.pi * 3e3 * t)[:, None])
     assert np.abs(aliased[2000:]).max() < 1e-3  # -60 dB
     assert np.abs(passed[2000:]).max() == pytest.approx(1.0, abs=0.01)
 
@@ -92,28 +92,28 @@ def test_accelerometer_filter_rejects_what_would_alias():
 
 def test_the_filter_length_is_what_kaiser_s_formula_gives_for_80_db_over_the_transition_band():
     # N = (A - 7.95) / (2.285 dw) + 1 with A = 80 dB, dw = 2 pi (10 kHz - 8 kHz) / 100 kHz: 251.9 -> 252 -> odd 253
-    assert len(Accelerometer(FINE, 20e3, 1).taps) == 253
+    assert len(AntiAliasedSampler(FINE, 20e3, 1).taps) == 253
     # 25 kHz output: transition 10-12.5 kHz -> 201.9 -> 202 -> 203
-    assert len(Accelerometer(FINE, 25e3, 1).taps) == 203
+    assert len(AntiAliasedSampler(FINE, 25e3, 1).taps) == 203
 
 
 def test_at_half_the_integration_rate_the_filter_still_works():
-    out = Accelerometer(FINE, 50e3, 1).process(tone(30e3))[2000:, 0]  # would fold to 20 kHz
+    out = AntiAliasedSampler(FINE, 50e3, 1).process(tone(30e3))[2000:, 0]  # would fold to 20 kHz
     assert np.abs(out).max() < 1e-4
 
 
 def test_the_noise_is_the_seed_s_normal_sequence_scaled_and_starts_when_switched_on():
     fine = tone(3e3, 0.1)
-    clean = Accelerometer(FINE, 20e3, 1).process(fine)
-    noisy = Accelerometer(FINE, 20e3, 1, noise_std=0.5, seed=7).process(fine)
+    clean = AntiAliasedSampler(FINE, 20e3, 1).process(fine)
+    noisy = AntiAliasedSampler(FINE, 20e3, 1, noise_std=0.5, seed=7).process(fine)
     np.testing.assert_allclose(noisy - clean, 0.5 * np.random.default_rng(7).normal(0.0, 1.0, clean.shape),
                                atol=1e-12)
-    default = Accelerometer(FINE, 20e3, 1, noise_std=0.5).process(fine)
+    default = AntiAliasedSampler(FINE, 20e3, 1, noise_std=0.5).process(fine)
     np.testing.assert_allclose(default - clean, 0.5 * np.random.default_rng(0).normal(0.0, 1.0, clean.shape),
                                atol=1e-12)
-    later = Accelerometer(FINE, 20e3, 1, seed=7)
+    later = AntiAliasedSampler(FINE, 20e3, 1, seed=7)
     later.process(fine)  # quiet: draws nothing
     later.noise_std = 0.5
-    second_block = Accelerometer(FINE, 20e3, 1).process(np.concatenate([fine, fine]))[clean.shape[0]:]
+    second_block = AntiAliasedSampler(FINE, 20e3, 1).process(np.concatenate([fine, fine]))[clean.shape[0]:]
     np.testing.assert_allclose(later.process(fine) - second_block,
                                0.5 * np.random.default_rng(7).normal(0.0, 1.0, clean.shape), atol=1e-12)

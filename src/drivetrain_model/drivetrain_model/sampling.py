@@ -1,4 +1,5 @@
-"""Simulated accelerometers: the fine-step accelerations filtered, decimated to the output rate, plus noise.
+"""A sensor's sampling: a fine-step signal (accelerations, stator currents) filtered, decimated to the output rate,
+plus white noise.
 
 The anti-aliasing filter is a linear-phase FIR (Kaiser window) with its passband edge at 0.4 of the output
 rate and at least 80 dB of stopband attenuation above the output Nyquist frequency. It is evaluated only at
@@ -35,7 +36,7 @@ def output_rate_problem(fine_rate: float, output_rate: float, highest_line: floa
             + ", ".join(f"{r:g}" for r in allowed_output_rates(fine_rate, highest_line)))
 
 
-class Accelerometer:
+class AntiAliasedSampler:
     def __init__(self, fine_rate: float, output_rate: float, channels: int, noise_std: float = 0.0,
                  seed: int = 0):
         ratio = fine_rate / output_rate
@@ -64,7 +65,7 @@ class Accelerometer:
         return self._phase
 
     def process(self, fine: np.ndarray) -> np.ndarray:
-        """Fine-step accelerations (n, channels) -> output-rate samples (m, channels)."""
+        """Fine-step signal (n, channels) -> output-rate samples (m, channels)."""
         extended = np.concatenate([self._history, fine])
         taps = len(self.taps)
         # windows[j] holds the fine samples that output j is made of, oldest first: (m, channels, taps)
