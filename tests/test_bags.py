@@ -91,18 +91,28 @@ def first_current_sidebands(report: dict) -> float:
     return min(levels[-1], levels[1])
 
 
-@pytest.mark.parametrize("machine", ["", "paper_realistic_"])
-def test_a_broken_tooth_s_current_sidebands_replay_from_its_bag_over_the_healthy_machine_s(machine):
-    """motor/current replays through the detector's current signature: the broken root's f_1 +- f_r stand far over
-    the healthy pair's, ideal probes and paper_realistic's noisy ones alike (docs/detector_evaluation.md)."""
-    bags = {name: replay(Path(BAGS[0].parent, machine + name)) for name in ("healthy", "root_fracture_4")}
-    levels = {}
-    for name, result in bags.items():
-        judged = [r for r in result.reports if r["current_sideband_orders"]]
-        assert len(judged) >= 4 and all(abs(r["supply_frequency"] - 60.0) < 0.1 for r in judged), name
-        levels[name] = [first_current_sidebands(r) for r in judged]
-    assert min(levels["root_fracture_4"]) > max(levels["healthy"]) + 10.0, levels
-    assert max(levels["root_fracture_4"]) < -60.0  # no louder than the co-simulation gives them (-68 dB)
+def current_levels(bag: str) -> list[float]:
+    """The weaker first current sidebands of every window of a bag's replay that read them."""
+    result = replay(BAGS[0].parent / bag)
+    judged = [r for r in result.reports if r["current_sideband_orders"]]
+    assert len(judged) >= 4 and all(abs(r["supply_frequency"] - 60.0) < 0.1 for r in judged), bag
+    return [first_current_sidebands(r) for r in judged]
+
+
+def test_a_broken_tooth_s_current_sidebands_replay_from_its_bag_far_over_the_ideal_healthy_pair_s():
+    """motor/current replays through the detector's current signature: on the ideal machine the broken root's
+    f_1 +- f_r stand far over the healthy pair's (docs/detector_evaluation.md)."""
+    healthy, broken = current_levels("healthy"), current_levels("root_fracture_4")
+    assert min(broken) > max(healthy) + 20.0, (healthy, broken)
+    assert max(broken) < -60.0  # no louder than the co-simulation gives them (-68 dB)
+
+
+def test_the_realistic_pair_s_runout_puts_f_r_sidebands_into_its_current_as_strong_as_a_broken_tooth_s():
+    """paper_realistic's healthy pair, its runout turning once per revolution, modulates the current at f_r as much
+    as the ideal machine's broken root does: on that machine the current alone does not tell the fault."""
+    realistic = current_levels("paper_realistic_healthy")
+    assert min(realistic) > max(current_levels("healthy")) + 20.0
+    assert min(realistic) > -75.0 and max(realistic) > min(current_levels("paper_realistic_root_fracture_4"))
 
 
 @pytest.mark.parametrize("bag", BAGS, ids=[b.name for b in BAGS])

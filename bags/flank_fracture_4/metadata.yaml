@@ -58,5 +58,5 @@ rosbag2_bagfile_information:
       serialization_format: cdr
       type: drivetrain_interfaces/msg/FaultReport
       type_description_hash: 
-        RIHS01_1a8bc94a17377e355def5bed565d1b92fc78b0a313f1c3fab122a454d7347ca4
+        RIHS01_c6dd0a917e2020efec56083237e2265e35b52d538a26cc9660487a75519dbacf
   version: 9

@@ -7,11 +7,11 @@ rosbag2_bagfile_information:
   files:
   - duration:
       nanoseconds: 3496000000
-    message_count: 2107
+    message_count: 2807
     path: healthy.mcap
     starting_time:
       nanoseconds_since_epoch: 3000000000
-  message_count: 2107
+  message_count: 2807
   relative_file_paths:
   - healthy.mcap
   ros_distro: rosbags
@@ -37,6 +37,14 @@ rosbag2_bagfile_information:
         RIHS01_692f7a66e93a3c83e71765d033b60349ba68023a8c689a79e48078bcb5c58564
   - message_count: 700
     topic_metadata:
+      name: /motor/current
+      offered_qos_profiles: []
+      serialization_format: cdr
+      type: drivetrain_interfaces/msg/WaveformBlock
+      type_description_hash: 
+        RIHS01_2f042b523239902e8ae654c52002076ccead543c498e931622f2f07dd22c97d3
+  - message_count: 700
+    topic_metadata:
       name: /motor/speed
       offered_qos_profiles: []
       serialization_format: cdr
@@ -58,5 +66,5 @@ rosbag2_bagfile_information:
       serialization_format: cdr
       type: drivetrain_interfaces/msg/FaultReport
       type_description_hash: 
-        RIHS01_1a8bc94a17377e355def5bed565d1b92fc78b0a313f1c3fab122a454d7347ca4
+        RIHS01_c6dd0a917e2020efec56083237e2265e35b52d538a26cc9660487a75519dbacf
   version: 9

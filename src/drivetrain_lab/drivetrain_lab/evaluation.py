@@ -19,6 +19,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from drivetrain_model.description import load as load_description  # noqa: E402
+from drivetrain_model.faults import Fault  # noqa: E402
 from fault_detector_node.classifier import FaultClassifier  # noqa: E402
 from fault_detector_node.labels import FAULT_TYPES, FaultLabel, VerdictKind  # noqa: E402
 
@@ -33,6 +35,8 @@ SEEDS = (1, 2, 3)
 # [A] the current probes' white noise: none, a tenth of paper_realistic's, paper_realistic's (model_parameters.md)
 CURRENT_NOISE = (0.0, 0.005, 0.05)
 CURRENT_RISE_DB = 6.0  # a window reveals a fault in the current when f_1 +- f_r stand this far over the healthy's
+REALISTIC = "paper_realistic"  # whose current is evaluated too: runout, load fluctuation, its own probes' noise
+REALISTIC_FAULTS = (Fault(), Fault("root_fracture", 4), Fault("interior_fatigue", 2))
 DOCS = Path(__file__).resolve().parents[3] / "docs"  # the repository's, from the source tree
 HEALTHY = str(FaultLabel())
 CLASSES = [str(label(f)) for f in ALL_FAULTS]
@@ -68,6 +72,12 @@ def point_rows(point) -> tuple[list, float, list]:
             reference = max(levels[baseline_seed][HEALTHY])  # the machine's healthy level, another noise draw
             current_rows += [(cls, noise, level, level - reference) for cls, values in levels[seed].items()
                              for level in values]
+    # the machine with runout and a fluctuating load, through its own noisy probes
+    realistic = record(point, faults=REALISTIC_FAULTS, description=load_description(REALISTIC))
+    levels = {str(label(r.fault)): [first_pair_db(s) for s in current_windows(r, 0.0, None)] for r in realistic}
+    reference = max(levels[HEALTHY])
+    current_rows += [(f"{REALISTIC} {cls}", REALISTIC, level, level - reference) for cls, values in levels.items()
+                     for level in values]
     return rows, peak["interior_fatigue_2"] / peak["root_fracture_4"], current_rows
 
 
@@ -110,25 +120,15 @@ def rates(rows):
     return out
 
 
-# What moved since the evaluation before it (at commit 691422a), stated once the run was looked at.
+# What moved since the evaluation before it (at commit 1c3f990), stated once the run was looked at.
 CHANGES = """## What changed since the previous evaluation
 
-- The mesh stiffness: the gear-body term's coefficients are refitted on the project's FEM
-  (docs/body_compliance.md), which takes the healthy pinion tooth from -2 to -10 % of the FEM to within 1 %
-  (docs/stiffness_fem.md) and raises the mean mesh stiffness by 6 % (446 to 472 MN/m), and a root crack's
-  sections lose its shadow above the crack's highest point (TRF 1 within 8 % of the FEM, was 13 % at the tip;
-  TRF 2 within 7 % at positions 5-8, was 20 %); the detector is calibrated again
-  on the new signals (`make calibrate`) and the bags re-recorded. Every detection and typing figure is as
-  before (false alarms 0.0 %, stage 1 0 %, TRF 4 / TIFF 2 typed 100 %). TFF 3 and TFF 4 are typed in every
-  window as before, but their stage is now left undetermined in 99.7 % of the windows (76.9 % and 92.9 %
-  before; right 0.3 %, was 22.8 % and 6.8 %; wrong 0.0 %, was 0.3 %): on the new signals the discriminant
-  named TFF 4 windows of the paper's rated point stage 3 with 0.81 posterior, above the 0.8 it asked for, so
-  the stage now needs 0.9 (`classifier.fit`). With 0.8 the same calibration gave TFF 3 / TFF 4 stage right
-  19.4 % / 2.5 %, wrong 0.0 % on these held-out points. TRF 4's mesh line stands 12.0 dB above the floor
-  (9.1 dB before).
-- Order tracking (`fault_detector_node.order_tracking`, the evaluation before this one): every window the speed
-  stream covers is resampled at equal shaft angles before it is analysed, so a window is judged whatever the
-  speed does within it. Under a supply ramp and under a random load: `docs/machine_evaluation.md`.
+- The integration kernel is 2.6-3 times faster (issue 19: inlined derivatives, a lookup without remainders, the
+  inverter's end-of-step angle by rotation); its results agree with the previous kernel's to about 1e-9
+  relative over seconds, not bit for bit, so the detector is calibrated again (`make calibrate`) and the bags
+  re-recorded. Every figure of the tables below is as in the previous evaluation, window for window.
+- New: the motor current's evidence (the section "The motor current alone (MCSA)"): motor_node publishes the
+  stator phase currents, and the detector reads their f_1 +- f_r sidebands over each window.
 """
 
 
@@ -156,12 +156,24 @@ def current_section(current_rows) -> list[str]:
             cells.append(f"{np.median([lv for lv, _ in mine]):.1f} / {np.median([r for _, r in mine]):+.1f} / "
                          f"{share:.1%}")
         lines.append(f"| {cls} | " + " | ".join(cells) + " |")
+    lines += ["", f"On {REALISTIC} (its runout, load fluctuation and 0.05 A probes, the same operating points, "
+              "the rise over its own healthy windows' highest):", "",
+              "| class | f_1 +- f_r median [dB] | rise median [dB] | revealed |", "|---|---|---|---|"]
+    for fault in REALISTIC_FAULTS:
+        mine = [(level, rise) for c, n, level, rise in current_rows if c == f"{REALISTIC} {label(fault)}"]
+        revealed_by[REALISTIC, str(label(fault))] = float(np.mean([rise >= CURRENT_RISE_DB for _, rise in mine]))
+        lines.append(f"| {label(fault)} | {np.median([lv for lv, _ in mine]):.1f} | "
+                     f"{np.median([r for _, r in mine]):+.1f} | {revealed_by[REALISTIC, str(label(fault))]:.1%} |")
     lines.append("")
     for noise in CURRENT_NOISE:
         shown = [c for c in CLASSES if c != HEALTHY and revealed_by[c, noise] >= 0.95]
         lines.append(f"- Probe noise {noise:g} A: the current alone reveals (in at least 95 % of windows) "
                      + (", ".join(shown) if shown else "no fault stage") + f"; healthy windows over the baseline "
                      f"(false alarms) {revealed_by[HEALTHY, noise]:.1%}.")
+    shown = [str(label(f)) for f in REALISTIC_FAULTS[1:] if revealed_by[REALISTIC, str(label(f))] >= 0.95]
+    lines.append(f"- {REALISTIC}: the current alone reveals " + (", ".join(shown) if shown else "no fault") +
+                 "; its healthy pair's runout (16 and 19 um) already puts f_r sidebands into the current, which a "
+                 "fault has to rise over.")
     lines.append("")
     return lines
 

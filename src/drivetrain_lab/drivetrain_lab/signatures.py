@@ -15,8 +15,9 @@ from typing import Iterator
 import numpy as np
 
 from drivetrain_model.cosimulation import Cosimulation
+from drivetrain_model.description import DrivetrainDescription
 from drivetrain_model.faults import ALL_FAULTS, Fault
-from drivetrain_model.parameters import CurrentSensorParameters, DrivetrainConfig, SensorParameters
+from drivetrain_model.parameters import CurrentSensorParameters, SensorParameters
 from drivetrain_ros import topics
 from drivetrain_ros.waveform import Waveform
 from fault_detector_node.analysis import AnalysisSettings, WindowFeatures
@@ -48,15 +49,21 @@ class Recording:
     accel: np.ndarray  # (n,) pinion y at OUTPUT_RATE [m/s^2], noise free
     speed: np.ndarray  # (n,) pinion speed at OUTPUT_RATE [rad/s] (what motor/speed gives, finer)
     peak_mesh_force: float  # [N] the simulator's largest mesh force over the recording (reports only)
-    current: np.ndarray  # (n,) phase a's stator current at CURRENT_RATE [A], ideal probes
+    current: np.ndarray  # (n,) phase a's stator current at CURRENT_RATE [A], through the machine's probes
 
 
 def record(point: OperatingPoint, faults=ALL_FAULTS, seconds: float = 3.5, settle: float = 3.5,
-           transient: float = 0.3) -> list[Recording]:
+           transient: float = 0.3, description: DrivetrainDescription | None = None) -> list[Recording]:
     """``seconds`` of every fault at ``point``, each ``transient`` after it was switched on. The first window of
-    a stream has no verdict (its speed history is unknown): 3.5 s give five judged 1 s windows."""
-    config = DrivetrainConfig()
-    sim = Cosimulation(config, Fault(), point.load_fraction * config.rated_load_torque, point.supply_frequency)
+    a stream has no verdict (its speed history is unknown): 3.5 s give five judged 1 s windows. ``description``:
+    the machine (None: the ideal paper machine), with its current probes; its accelerometers stay ideal (noise
+    is added per recording)."""
+    description = description or DrivetrainDescription()
+    if description.current_sensor.output_rate != CURRENT_RATE:
+        raise ValueError(f"the recordings' currents are taken at {CURRENT_RATE:g} Hz")
+    config = description.drivetrain
+    sim = Cosimulation(config, Fault(), point.load_fraction * config.rated_load_torque, point.supply_frequency,
+                       current_sensor=description.current_sensor)
     # the supply ramps at 30 Hz/s from standstill: give it the time
     sim.advance(sim.blocks_of(max(settle, point.supply_frequency / config.inverter.frequency_ramp + 1.5)))
     decimation = int(round(config.integration_rate / OUTPUT_RATE))
@@ -64,7 +71,7 @@ def record(point: OperatingPoint, faults=ALL_FAULTS, seconds: float = 3.5, settl
     recordings = []
     for fault in faults:
         branch = copy.deepcopy(sim)
-        branch.gears.request_fault(fault)
+        branch.gears.request_fault(description.cracks.of(fault))
         branch.advance(branch.blocks_of(transient))
         out = branch.advance(branch.blocks_of(seconds))
         speed = out.fine.pinion_speed.reshape(-1, decimation).mean(axis=1)
@@ -93,7 +100,8 @@ def monitor_events(accel: np.ndarray, speed: np.ndarray, monitor: WindowMonitor)
     return monitor.add(block, history)
 
 
-def current_windows(recording: Recording, noise_std: float, rng: np.random.Generator) -> Iterator[CurrentSignature]:
+def current_windows(recording: Recording, noise_std: float,
+                    rng: np.random.Generator | None) -> Iterator[CurrentSignature]:
     """The current's signature over every window the detector would take of the recording (after its first, as
     ``featurize``), with white probe noise of ``noise_std`` [A] drawn from ``rng``."""
     current = recording.current + (rng.normal(0.0, noise_std, recording.current.shape) if noise_std else 0.0)
