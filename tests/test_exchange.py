@@ -7,7 +7,9 @@ from drivetrain_model.drivetrain import GearPair
 from drivetrain_model.exchange import ADOPT_AFTER, ExchangeError, GearExchange, MotorExchange, ShaftAnswer
 from drivetrain_model.faults import Fault
 from drivetrain_model.induction_motor import MotorModel, ShaftMeasurement
-from drivetrain_model.parameters import DrivetrainConfig, LoadFluctuation, SensorParameters, StructuralMode
+from drivetrain_model.parameters import (CurrentSensorParameters, DrivetrainConfig, LoadFluctuation, SensorParameters,
+                                         StructuralMode)
+from drivetrain_model.sensor import CurrentProbes
 
 CONFIG = DrivetrainConfig()
 B = 500  # steps per block
@@ -186,6 +188,23 @@ def test_blocks_the_gear_pair_cannot_take_are_refused_with_the_reason():
 
 def motor_exchange() -> MotorExchange:
     return MotorExchange(MotorModel(CONFIG.dt, pinion_inertia=CONFIG.dynamics.pinion_inertia), B, RUN)
+
+
+def test_the_motor_s_blocks_carry_its_current_probes_samples_back_to_back():
+    probes = CurrentSensorParameters(noise_std=0.1, seed=4)
+    motor = MotorExchange(MotorModel(CONFIG.dt, pinion_inertia=CONFIG.dynamics.pinion_inertia), B, RUN, probes)
+    shafts = (None, ShaftMeasurement(10.0, 5.0), ShaftMeasurement(12.0, 6.0))
+    blocks = [motor.start()] + [motor.on_answer(ShaftAnswer(RUN, k, (k + 1) * B, shaft))
+                                for k, shaft in enumerate(shafts[1:])]
+    assert [b.first_current_sample for b in blocks] == [0, B // DECIMATION, 2 * B // DECIMATION]
+    assert all(b.currents.shape == (B // DECIMATION, 3) for b in blocks)
+    # what the probes make of the same motor's phase currents, block by block
+    model = MotorModel(CONFIG.dt, pinion_inertia=CONFIG.dynamics.pinion_inertia)
+    sampled = CurrentProbes(1.0 / CONFIG.dt, probes)  # at the motor model's rate, as the exchange takes it
+    expected = [sampled.process(model.advance(B, shaft).stator_currents) for shaft in shafts]
+    np.testing.assert_array_equal(np.concatenate([b.currents for b in blocks]), np.concatenate(expected))
+    with pytest.raises(ValueError, match="must divide the integration rate"):
+        MotorExchange(MotorModel(CONFIG.dt), B, RUN, CurrentSensorParameters(output_rate=30e3))
 
 
 def test_the_motor_takes_only_the_answer_to_the_block_in_flight():

@@ -175,10 +175,11 @@ def test_the_block_mean_is_hann_weighted():
 def test_a_motor_block_integrates_its_fluxes_with_rk4_at_a_held_speed():
     state = np.zeros(7)
     state[S_FREQ] = state[S_TARGET] = 60.0
-    torque, speed, _ = motor_block(motor(), sine(), state, 0, 3, 1e-5, 150.0, 0.0, 0.0, 0.0, 0.0)
+    torque, speed, stator = motor_block(motor(), sine(), state, 0, 3, 1e-5, 150.0, 0.0, 0.0, 0.0, 0.0)
     assert speed.tolist() == [150.0] * 3  # no inertia: the speed is held
     reference = np.zeros(4)
     theta = 0.0
+    ls, lr, lm = MOTOR.stator_inductance, MOTOR.rotor_inductance, MOTOR.mutual_inductance
     for step in range(3):  # RK4 written out on eq. (24), the step's voltage held
         u = step_voltage(sine(), step * 1e-5, 1e-5, theta, 60.0)
         f = lambda x: np.array(motor_derivatives(motor(), *x, *u, 150.0)[:4])  # noqa: E731
@@ -186,6 +187,11 @@ def test_a_motor_block_integrates_its_fluxes_with_rk4_at_a_held_speed():
         reference = rk4(f, reference, 1e-5)
         end = motor_derivatives(motor(), *reference, 0.0, 0.0, 0.0)[4]
         assert torque[step] == pytest.approx(0.5 * (start + end), rel=1e-9)
+        # the stator current at the step's end: eq. (25) solved for it, psi_s = L_s i_s + L_m i_r
+        psi_ds, psi_qs, psi_dr, psi_qr = reference
+        det = ls * lr - lm ** 2
+        expected = [(lr * psi_ds - lm * psi_dr) / det, (lr * psi_qs - lm * psi_qr) / det]
+        np.testing.assert_allclose(stator[step], expected, rtol=1e-9)
         theta += 2 * math.pi * 60.0 * 1e-5
     np.testing.assert_allclose(state[:4], reference, rtol=1e-10)
     assert state[S_THETA] == pytest.approx(3 * 2 * math.pi * 60.0 * 1e-5)

@@ -227,13 +227,14 @@ def test_a_bag_whose_topic_holds_another_type_replays_with_a_clear_line(tmp_path
 
 # --- fuzzing every subscription ----------------------------------------------------------------------------
 NAMES = st.sampled_from([*topics.ACCELERATION_CHANNELS, *topics.TORQUE_CHANNELS, *topics.SPEED_CHANNELS,
-                         *topics.SHAFT_CHANNELS, "", "banana"])
+                         *topics.SHAFT_CHANNELS, *topics.CURRENT_CHANNELS, "", "banana"])
 FLOATS = st.floats(allow_nan=True, allow_infinity=True) | st.sampled_from([0.0, 1e-3, 1.0, 1000.0, 20000.0, 1e5])
 INDICES = st.integers(0, 2**64 - 1) | st.integers(0, 10**6)
 # what each stream's blocks look like: channel names, rate [Hz]; a drawn block keeps or breaks each field
 STREAMS = {topics.MOTOR_TORQUE: (topics.TORQUE_CHANNELS, 1e5), topics.GEAR_SHAFT_SPEED: (topics.SHAFT_CHANNELS, 200.0),
            topics.GEAR_ACCELERATION: (topics.ACCELERATION_CHANNELS, 20000.0),
-           topics.MOTOR_SPEED: (topics.SPEED_CHANNELS, 1000.0)}
+           topics.MOTOR_SPEED: (topics.SPEED_CHANNELS, 1000.0),
+           topics.MOTOR_CURRENT: (topics.CURRENT_CHANNELS, 20000.0)}
 
 
 @st.composite

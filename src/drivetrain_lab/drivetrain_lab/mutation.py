@@ -49,6 +49,14 @@ SIGNAL_TESTS = ("tests/test_detector_signals.py",)
 DETECTOR_UNIT_TESTS = ("tests/test_detector_units.py",
                        "tests/test_detector.py::test_a_model_fitted_on_other_features_is_refused_on_load",
                        "tests/test_detector.py::test_the_verdicts_are_the_report_message_s_constants")
+# the current signature's tests on synthetic currents (the co-simulated ones take seconds a mutant)
+CURRENT_TESTS = tuple(f"tests/test_current_signature.py::{name}" for name in (
+    "test_the_sidebands_of_a_known_current_read_their_levels_and_the_supply_line_its_frequency",
+    "test_the_supply_line_is_the_strongest_in_its_band_whatever_lies_outside_it",
+    "test_a_window_without_a_supply_line_or_a_shaft_frequency_gives_no_signature",
+    "test_the_report_carries_the_current_s_evidence_under_its_field_names",
+    "test_a_current_window_is_given_only_where_the_stream_covers_it_without_a_gap",
+    "test_the_monitor_reports_the_current_s_sidebands_over_each_window_it_judges"))
 TARGETS = [
     Target("drivetrain_model", "geometry.py", STIFFNESS_TESTS),
     Target("drivetrain_model", "faults.py", STIFFNESS_TESTS),
@@ -58,15 +66,21 @@ TARGETS = [
     Target("drivetrain_model", "sampling.py", ("tests/test_sampling.py",)),
     Target("drivetrain_model", "exchange.py", ("tests/test_exchange.py",)),
     Target("drivetrain_model", "inverter.py", ("tests/test_kernels.py",), plain_python=True),
-    Target("drivetrain_model", "induction_motor.py", ("tests/test_kernels.py", "tests/test_closed_forms.py"),
+    Target("drivetrain_model", "induction_motor.py", ("tests/test_kernels.py", "tests/test_closed_forms.py",
+                                                      "tests/test_current_signature.py::"
+                                                      "test_the_phase_currents_are_the_stationary_frame_s_inverse_"
+                                                      "clarke_transform", "tests/test_exchange.py::"
+                                                      "test_the_motor_s_blocks_carry_its_current_probes_samples_back_"
+                                                      "to_back"),
            plain_python=True),
     Target("drivetrain_model", "gear_dynamics.py", ("tests/test_kernels.py",), plain_python=True),
     Target("fault_detector_node", "spectrum.py", SIGNAL_TESTS),
     Target("fault_detector_node", "analysis.py",
            SIGNAL_TESTS + ("tests/test_detector.py::test_entry_transient_deficit_of_a_synthetic_tsa",)),
     Target("fault_detector_node", "classifier.py", DETECTOR_UNIT_TESTS),
-    Target("fault_detector_node", "monitor.py", DETECTOR_UNIT_TESTS),
+    Target("fault_detector_node", "monitor.py", DETECTOR_UNIT_TESTS + CURRENT_TESTS[3:]),
     Target("fault_detector_node", "order_tracking.py", DETECTOR_UNIT_TESTS),
+    Target("fault_detector_node", "current_signature.py", CURRENT_TESTS),
     Target("fault_detector_node", "labels.py", DETECTOR_UNIT_TESTS),
 ]
 STATUSES = ("killed", "survived", "no tests", "timeout", "suspicious", "skipped", "segfault",
@@ -295,28 +309,63 @@ EXPLANATIONS: dict[str, dict[str, str]] = {
                                           "a type with three stages close together, which no fitted model here has",
     },
     "monitor": {
-        **_same("equivalent: float('NAN') is NaN", "x.WindowMonitor._analyse#34", "x.WindowMonitor._analyse#106"),
+        **_same("equivalent: float('NAN') is NaN", "x.WindowMonitor._analyse#48", "x.WindowMonitor._analyse#163",
+                "x_current_fields#6", "x_current_fields#15"),
         **_same(BOUNDARY, "x_view_fields#12"),
         "x_view_fields#30": "not killed: taking every other point differs only for windows under 2 x PHASE_POINTS "
         "= 4000 samples (the node's windows are 0.2-10 s at 20 kHz, 4000 and more), where the view would carry "
         "half the points",
-        **_same(BOUNDARY, "x.SpeedHistory.add#16", "x.SpeedHistory.add#32", "x.SpeedHistory.shaft_frequency#23",
-                "x.WindowMonitor._analyse#50", "x.WindowMonitor._analyse#83", "x.WindowMonitor._analyse#84"),
-        "x.SpeedHistory.__init__#4": "equivalent: the first block always starts a run's history, which replaces "
-        "whatever the list was",
+        **_same(BOUNDARY, "x.StreamHistory.add#18", "x.StreamHistory.add#35", "x.SpeedHistory.shaft_frequency#27",
+                "x.WindowMonitor._analyse#64", "x.WindowMonitor._analyse#132", "x.WindowMonitor._analyse#133",
+                "x.StreamHistory.window#33", "x.StreamHistory.window#37"),
         **_same("equivalent: skipping the blocks outside [t0, t1) only saves time; a block it keeps contributes "
-                "no sample outside the window, and one starting at t1 or ending at t0 none at all",
-                "x.SpeedHistory.shaft_frequency#3", "x.SpeedHistory.shaft_frequency#4",
-                "x.SpeedHistory.shaft_frequency#6", "x.SpeedHistory.shaft_frequency#8"),
+                "no sample outside the window, and one starting at t1 or ending at t0 none at all; for a gap-free "
+                "stream the first block _around gives covers t0, so stopping at a block outside stops nowhere",
+                "x.SpeedHistory.shaft_frequency#7", "x.SpeedHistory.shaft_frequency#8",
+                "x.SpeedHistory.shaft_frequency#10", "x.SpeedHistory.shaft_frequency#12",
+                "x.SpeedHistory.shaft_frequency#13"),
+        **_same("equivalent: more blocks around the window (from the first, or one more either side) only cost "
+                "time: every caller keeps the samples inside the window", "x.StreamHistory._around#1",
+                "x.StreamHistory._around#14", "x.StreamHistory._around#15", "x.StreamHistory._around#26",
+                "x.StreamHistory.window#6", "x.StreamHistory.window#8", "x.StreamHistory.window#10",
+                "x.StreamHistory.window#11", "x.StreamHistory.window#15"),
+        "x.StreamHistory.samples#36": "equivalent: searchsorted's default side is 'left'",
+        **_same("not killed: one rate throughout in every test stream (a block of another rate restarts the "
+                "history's coverage in practice, since its span does not join)", "x.StreamHistory.window#16",
+                "x.StreamHistory.window#20", "x.StreamHistory.window#23"),
+        **_same("not killed: no test fills a history's 30 s or 12000 blocks", "x.StreamHistory.__init__#1",
+                "x.StreamHistory.__init__#2"),
+        "x.WindowMonitor.add#110": "equivalent: current_signature refuses a shaft frequency that is not positive "
+        "itself",
+        "x.WindowMonitor.add#111": "not killed: no test has a shaft under 1 Hz (the analysis refuses such a window "
+        "as holding too few revolutions, and its current's sidebands fall inside the supply line's lobe)",
         "x.WindowMonitor.add#29": "equivalent: a monitor without a rate takes the block's rate on the next line",
         "x.WindowMonitor.add#40": "equivalent: the branch is reached only when the index differs from the "
         "expected one, so the difference is never 0",
         "x.WindowMonitor.add#64": "equivalent: round(n (1 - overlap)) is at least 2 for n >= 16 samples and an "
         "overlap of at most 0.9 (the parameter's range)",
-        "x.WindowMonitor._analyse#118": "equivalent: once the learning list is full the baseline is set, which "
+        "x.WindowMonitor._analyse#178": "equivalent: once the learning list is full the baseline is set, which "
         "ends the learning; with baseline_windows 0 the one extra window kept is never used",
         **_same("equivalent: the start index is set from the first block whenever the buffer is empty",
                 "x.WindowMonitor._reset#5", "x.WindowMonitor._reset#6"),
+    },
+    "current_signature": {
+        **_same(FLOAT_INPUT, "x_current_signature#3", "x_current_signature#5"),
+        **_same(BOUNDARY, "x_current_signature#22", "x_current_signature#24", "x_current_signature#60",
+                "x_current_signature#71", "x_current_signature#74"),
+        **_same("equivalent: a window of two or three samples is refused a few lines on as holding under four "
+                "supply periods", "x_current_signature#11", "x_current_signature#12"),
+        "x_current_signature#9": "not killed: no test has a shaft under 1 Hz, whose sidebands would fall inside "
+        "the supply line's lobe",
+        **_same("equivalent within what the lobe's centroid resolves: other bins carry the other lines, 1e-5 of "
+                "the supply line's power and less, and any power of the symmetric lobe centres it on the line "
+                "(f_1 moves by under 0.001 Hz)", "x_current_signature#34",
+                "x_current_signature#36", "x_current_signature#43", "x_current_signature#46",
+                "x_current_signature#48", "x_current_signature#49"),
+        "x_current_signature#70": "equivalent for 1 s windows, whose 1 Hz resolution makes 5 bins 5 Hz either "
+        "way; not killed: no test takes another window length",
+        **_same("equivalent: the sidebands read lie under 400 Hz, far below the 10 kHz Nyquist frequency of the "
+                "20 kHz probes (and a third of it)", "x_current_signature#75", "x_current_signature#76"),
     },
     "analysis": {
         "x_time_domain_features#40": "equivalent: scipy's kurtosis of a constant signal is NaN already (and it "
@@ -369,15 +418,12 @@ EXPLANATIONS: dict[str, dict[str, str]] = {
         "x.SupplyProfile.parse#6": "equivalent: an item with two colons is refused either way, the part on the other "
                                    "side of the colon being no number",
         **_same(BOUNDARY, "x__fraction_positive#2", "x__fraction_positive#4", "x__fraction_positive#18",
-                "x__leg_high_time#13", "x_advance_supply#5"),
-        **_same("equivalent: at the setpoint the min (or max) leaves the frequency where it is",
-                "x_advance_supply#10", "x_advance_supply#17"),
+                "x__leg_high_time#2"),
         **_same("equivalent: the values are floats already", "x_inverter_array#2", "x_inverter_array#4"),
-        **_same("equivalent: the PWM flag is read as > 0.5 and is 0 or 1", "x_inverter_array#7",
-                "x_step_voltage#49"),
-        **_same("equivalent: the Clarke transform rejects the common mode (its alpha and beta rows sum to 0), "
-                "so whatever is subtracted from all three legs alike leaves alpha and beta unchanged",
-                "x_step_voltage#106", "x_step_voltage#107", "x_step_voltage#108", "x_step_voltage#109"),
+        "x_inverter_array#7": "equivalent: the PWM flag is read as > 0.5 and is 0 or 1",
+        **_same("equivalent to rounding: for rotations up to _SERIES_LIMIT the series' last factor moves the "
+                "cosine by under half an ulp, so the mutants change no bit", "x__rotation#42", "x__rotation#45",
+                "x__rotation#48"),
     },
     "induction_motor": {
         "x_steady_state_slip#58": "equivalent: brentq's default xtol (2e-12) already places a slip of about "
@@ -395,9 +441,21 @@ EXPLANATIONS: dict[str, dict[str, str]] = {
     },
     "gear_dynamics": {
         **_same("equivalent: the values are floats already", "x_gear_parameter_array#3", "x_gear_parameter_array#5"),
-        "x_gear_derivatives#93": "equivalent: a pair that can carry has a stiffness of at least 1e8 N/m",
-        "x_drivetrain_block#15": "equivalent: the kernel uses the first two auxiliary outputs only",
-        **_same(BOUNDARY, "x_drivetrain_block#182", "x_drivetrain_block#194"),
+        **_same("equivalent: the stiffness and error lookups are periodic, so any whole turns taken off the angles "
+                "give the same derivatives (a multiple of 2 pi in any case: 2 pi times a floor); the step's own "
+                "turns only keep the lookups on their fast path", "x__whole_turns#3", "x__whole_turns#4",
+                "x__whole_turns#5", "x__whole_turns#8", "x__whole_turns#9", "x__whole_turns#10",
+                "x__whole_turns#11", "x_drivetrain_block#168", "x_drivetrain_block#169"),
+        **_same("equivalent: the kernel uses the first two auxiliary outputs and the first four stages only",
+                "x_drivetrain_block#4", "x_drivetrain_block#9"),
+        **_same("equivalent: stage 0 again at a later step evaluates the derivative the step before ended with, at "
+                "the same state and inputs (only slower)", "x_drivetrain_block#60", "x_drivetrain_block#63"),
+        **_same("equivalent: stage 0 weighs k4, which is all zeros before the first step", "x_drivetrain_block#73",
+                "x_drivetrain_block#75"),
+        **_same("equivalent: at the setpoint the min (or max) leaves the load where it is", "x_drivetrain_block#109",
+                "x_drivetrain_block#121"),
+        **_same("equivalent: index 0 taken through the remainder stays 0", "x_table_position#14",
+                "x_table_position#15"),
     },
     "spectrum": {
         **_same(FLOAT_INPUT, "x_amplitude_spectrum#5", "x_amplitude_spectrum#7"),

@@ -62,19 +62,15 @@ G_INV_M1, G_INV_M2, G_INV_J1, G_INV_J2 = range(14, 18)
 def table_position(n, angle):
     """Where ``angle`` falls on a uniform n-point grid over one revolution: (i, i + 1 mod n, fraction).
 
-    An angle within a revolution of [0, 2 pi) takes one floor, with no remainder: on the integration's chain of
-    dependent stages a lookup's latency counts, and the integration hands in such angles (``gear_derivatives``'s
-    turns). Any other angle takes the remainder by floors and a product by 1 / n."""
+    An angle in [0, 2 pi) takes one floor, with no remainder: on the integration's chain of dependent stages a
+    lookup's latency counts, and the integration hands in such angles, give or take a step's rotation
+    (``gear_derivatives``'s turns). Any other angle takes the integer remainder."""
     pos = angle * (n / (2.0 * math.pi))
     whole = math.floor(pos)
     frac = pos - whole
     i = int(whole)
     if i >= n or i < 0:
-        i = int(whole - n * math.floor(whole * (1.0 / n)))  # the product may land one revolution off
-    if i >= n:
-        i -= n
-    elif i < 0:
-        i += n
+        i %= n
     j = i + 1
     if j == n:
         j = 0

@@ -42,22 +42,23 @@ class CurrentSignature:
 
 def current_signature(samples: np.ndarray, sample_rate: float, shaft_frequency: float) -> CurrentSignature | None:
     """The sidebands of one window of a phase current [A] around its supply line, for the window's shaft
-    frequency ``shaft_frequency`` [Hz]; None where the window cannot give them (too short, no supply line, the
-    shaft frequency unknown)."""
+    frequency ``shaft_frequency`` [Hz]; None where the window cannot give them (no shaft frequency, no current,
+    too short to resolve the supply line's sidebands)."""
     samples = np.asarray(samples, dtype=np.float64)
-    n = samples.shape[0]
-    if not (shaft_frequency > 0 and n >= 2 and sample_rate > 0):
+    if not shaft_frequency > 0 or samples.shape[0] < 2:
         return None
     spectrum = amplitude_spectrum(samples, sample_rate)
     f = spectrum.frequencies
-    band = (f >= SUPPLY_BAND[0]) & (f <= min(SUPPLY_BAND[1], sample_rate / 2))
-    if not band.any():
+    band = np.flatnonzero((f >= SUPPLY_BAND[0]) & (f <= SUPPLY_BAND[1]))
+    if band.size == 0:
         return None
-    peak = int(np.flatnonzero(band)[np.argmax(spectrum.amplitudes[band])])
+    peak = int(band[np.argmax(spectrum.amplitudes[band])])
+    if spectrum.amplitudes[peak] <= 0.0:  # no current at all: a stopped motor
+        return None
     lobe = slice(max(peak - LOBE_BINS, 0), peak + LOBE_BINS + 1)
     power = spectrum.amplitudes[lobe] ** 2
     f1 = float(np.dot(f[lobe], power) / power.sum())  # the lobe's centroid: the line to a fraction of a bin
-    if n / sample_rate * f1 < MIN_SUPPLY_PERIODS or spectrum.line(f1) <= 0:
+    if samples.shape[0] / sample_rate * f1 < MIN_SUPPLY_PERIODS:
         return None
     levels = {k: level for k, level in sideband_levels_db(spectrum, f1, shaft_frequency, ORDERS).items()
               if MIN_LINE_BINS * spectrum.resolution < f1 + k * shaft_frequency < sample_rate / 2}

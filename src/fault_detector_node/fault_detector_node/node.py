@@ -99,9 +99,10 @@ class FaultDetectorNode(Node):
         self._diagnostics = DiagnosticsPublisher(self, "gear_fault_detector")
         self.create_subscription(WaveformBlock, topics.GEAR_ACCELERATION, self._on_accel,
                                  topics.GRAPH_TOPICS[topics.GEAR_ACCELERATION].qos)
-        self.create_subscription(WaveformBlock, topics.MOTOR_SPEED, self._on_speed,
+        self.create_subscription(WaveformBlock, topics.MOTOR_SPEED, self._feed(self._speed, topics.SPEED_CHANNELS),
                                  topics.GRAPH_TOPICS[topics.MOTOR_SPEED].qos)
-        self.create_subscription(WaveformBlock, topics.MOTOR_CURRENT, self._on_current,
+        self.create_subscription(WaveformBlock, topics.MOTOR_CURRENT,
+                                 self._feed(self._current, topics.CURRENT_CHANNELS),
                                  topics.GRAPH_TOPICS[topics.MOTOR_CURRENT].qos)
         self._stale_after = max(STALE_AFTER, 2 * window)
         self._last_accel = time.monotonic()
@@ -135,21 +136,16 @@ class FaultDetectorNode(Node):
             return False, f"cannot write the baseline {self._baseline_file}: {error.strerror}"
         return True, f"baseline saved to {self._baseline_file}"
 
-    def _on_speed(self, msg: WaveformBlock) -> None:
-        try:
-            problem = self._speed.add(from_msg(msg, expected_names=topics.SPEED_CHANNELS))
-        except MalformedWaveform as error:
-            problem = f"malformed speed block ignored: {error}"
-        if problem:
-            self._trouble(problem)
-
-    def _on_current(self, msg: WaveformBlock) -> None:
-        try:
-            problem = self._current.add(from_msg(msg, expected_names=topics.CURRENT_CHANNELS))
-        except MalformedWaveform as error:
-            problem = f"malformed current block ignored: {error}"
-        if problem:
-            self._trouble(problem)
+    def _feed(self, history: StreamHistory, channels: tuple[str, ...]):
+        """A subscription callback that adds every valid block to ``history`` and reports what was wrong."""
+        def feed(msg: WaveformBlock) -> None:
+            try:
+                problem = history.add(from_msg(msg, expected_names=channels))
+            except MalformedWaveform as error:
+                problem = f"malformed {history.name} block ignored: {error}"
+            if problem:
+                self._trouble(problem)
+        return feed
 
     def _on_accel(self, msg: WaveformBlock) -> None:
         try:
