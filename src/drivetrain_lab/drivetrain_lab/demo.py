@@ -28,8 +28,8 @@ from .reproduction import read_run  # noqa: E402
 OUT = Path(__file__).resolve().parents[3] / "out"  # the repository's, from the source tree
 PHASES = [(7.0, None), (6.0, "flank_fracture_2"), (7.0, "root_fracture_3")]  # (simulated s, fault set)
 BAG = OUT / "demo_bag"
-RECORDED = [topics.GEAR_ACCELERATION, topics.GEAR_FAULT_STATE, topics.MOTOR_SPEED, topics.DETECTOR_REPORT,
-            topics.CLOCK]
+RECORDED = [topics.GEAR_ACCELERATION, topics.GEAR_FAULT_STATE, topics.MOTOR_SPEED, topics.MOTOR_CURRENT,
+            topics.DETECTOR_REPORT, topics.CLOCK]
 
 
 def say(text: str) -> None:
