@@ -61,7 +61,7 @@ class FaultDetectorNode(Node):
                          "29 Hz apart", low=0.2, high=10.0, read_only=True)
         overlap = declare(self, "window_overlap", 0.5, "Overlap of consecutive windows [-]", low=0.0, high=0.9,
                           read_only=True)
-        channel = declare(self, "channel", topics.ACCELERATION_CHANNELS[1], "AntiAliasedSampler channel to analyse",
+        channel = declare(self, "channel", topics.ACCELERATION_CHANNELS[1], "Accelerometer channel to analyse",
                           read_only=True)
         drivetrain = declare(self, "drivetrain", "paper", "The monitored drivetrain: a packaged preset "
                              "(paper, ...) or a description file; its tooth counts, pole pairs and carrier tell "

@@ -107,7 +107,7 @@ class GearSimNode(Node):
                        "the motor's rated torque through the gear ratio); changes ramp at "
                        f"{config.dynamics.load_ramp:g} N m/s", low=0.0,
                        high=max(2000.0, 10.0 * config.rated_load_torque))
-        rate = declare(self, "output_sample_rate", sensor.output_rate, "AntiAliasedSampler sample rate "
+        rate = declare(self, "output_sample_rate", sensor.output_rate, "Accelerometer sample rate "
                        "[Hz], fixed at start", low=lowest_output_rate(highest_line),
                        high=config.integration_rate, read_only=True,
                        constraints=f"a divisor of the {config.integration_rate:g} Hz integration rate that "
