@@ -15,7 +15,7 @@ from drivetrain_model.gear_dynamics import (COUPLED, G_CB, G_CM, G_COS, G_J2, G_
                                             mesh_stiffness_at, table_position)
 from drivetrain_model.induction_motor import (S_FREQ, S_TARGET, S_THETA, MotorModel, ShaftMeasurement, block_mean,
                                               check_supply_frequency, motor_array, motor_block, motor_derivatives,
-                                              motor_torque)
+                                              torque_and_current)
 from drivetrain_model.inverter import (_SERIES_LIMIT, SupplyProfile, _carrier_points, _fraction_positive,
                                        _leg_high_time, _rotation, advance_supply, carrier, inverter_array, phase_peak,
                                        phase_peak_voltage, step_voltage)
@@ -162,7 +162,9 @@ def test_the_motor_equations_24_to_26_written_out():
     got = motor_derivatives(motor(), *fluxes, u_ds, u_qs, omega)
     np.testing.assert_allclose(got, expected, rtol=1e-10)
     state = np.concatenate([fluxes, [0.0, 0.0, 0.0]])
-    assert motor_torque(motor(), state) == pytest.approx(expected[4], rel=1e-12)
+    torque, stator_d, stator_q = torque_and_current(motor(), state)
+    assert torque == pytest.approx(expected[4], rel=1e-12)
+    assert (stator_d, stator_q) == (pytest.approx(i_ds, rel=1e-12), pytest.approx(i_qs, rel=1e-12))
 
 
 def test_the_block_mean_is_hann_weighted():

@@ -431,8 +431,6 @@ EXPLANATIONS: dict[str, dict[str, str]] = {
         **_same(BOUNDARY, "x.StallWatch.update#4"),
         **_same("equivalent: the values are floats already (the pole-pair count becomes 2.0 either way)",
                 "x_motor_array#2", "x_motor_array#4"),
-        **_same("equivalent: eq. (26)'s torque depends on the fluxes only, not on the voltage or the speed",
-                "x_motor_torque#17", "x_motor_torque#18", "x_motor_torque#19"),
         **_same("equivalent: the first measured block sets the filtered load before it is read",
                 "x.MotorModel.__post_init__#26"),
         "x.MotorModel.__post_init__#16": "equivalent: set_supply_frequency, called next, sets it to None again",

@@ -55,14 +55,20 @@ def motor_derivatives(mp, psi_ds, psi_qs, psi_dr, psi_qr, u_ds, u_qs, omega_mech
     d_qs = u_qs - mp[M_RS] * i_qs
     d_dr = -mp[M_RR] * i_dr - omega_r * psi_qr
     d_qr = -mp[M_RR] * i_qr + omega_r * psi_dr
-    torque = 1.5 * mp[M_P] * (psi_ds * i_qs - psi_qs * i_ds)
-    return d_ds, d_qs, d_dr, d_qr, torque
+    return d_ds, d_qs, d_dr, d_qr, electromagnetic_torque(mp, psi_ds, psi_qs, i_ds, i_qs)
+
+
+@inline_kernel
+def electromagnetic_torque(mp, psi_ds, psi_qs, i_ds, i_qs):
+    """Eq. (26) [N m] from the stator flux linkages and currents."""
+    return 1.5 * mp[M_P] * (psi_ds * i_qs - psi_qs * i_ds)
 
 
 @kernel
-def motor_torque(mp, state):
-    return motor_derivatives(mp, state[S_PSI_DS], state[S_PSI_QS], state[S_PSI_DR], state[S_PSI_QR], 0.0, 0.0,
-                             0.0)[4]
+def torque_and_current(mp, state):
+    """Eq. (26)'s torque [N m] and the stator current (i_ds, i_qs) [A] of the motor state ``state``."""
+    i_ds, i_qs, _, _ = currents(mp, state[S_PSI_DS], state[S_PSI_QS], state[S_PSI_DR], state[S_PSI_QR])
+    return electromagnetic_torque(mp, state[S_PSI_DS], state[S_PSI_QS], i_ds, i_qs), i_ds, i_qs
 
 
 @kernel
@@ -79,7 +85,7 @@ def motor_block(mp, ip, state, first_step, n, dt, speed, load, inertia, friction
     torque = np.empty(n)
     speeds = np.empty(n)
     stator = np.empty((n, 2))
-    t_start = motor_torque(mp, state)
+    t_start = torque_and_current(mp, state)[0]
     rate = 1.0 / inertia if inertia > 0.0 else 0.0
     w = speed
     for k in range(n):
@@ -104,11 +110,9 @@ def motor_block(mp, ip, state, first_step, n, dt, speed, load, inertia, friction
             state[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
         w += dt / 6.0 * (w1 + 2.0 * w2 + 2.0 * w3 + w4)
         state[S_THETA], state[S_FREQ] = advance_supply(ip, dt, state[S_THETA], state[S_FREQ], state[S_TARGET])
-        t_end = motor_torque(mp, state)
+        t_end, stator[k, 0], stator[k, 1] = torque_and_current(mp, state)
         torque[k] = 0.5 * (t_start + t_end)
         speeds[k] = w
-        stator[k, 0], stator[k, 1], _, _ = currents(mp, state[S_PSI_DS], state[S_PSI_QS], state[S_PSI_DR],
-                                                    state[S_PSI_QR])
         t_start = t_end
     return torque, speeds, stator
 

@@ -168,10 +168,6 @@ class CurrentProbes:
         self.probes = probes
         self.sampler = AntiAliasedSampler(fine_rate, probes.output_rate, 3, probes.noise_std, probes.seed)
 
-    @property
-    def decimation(self) -> int:
-        return self.sampler.decimation
-
     def process(self, phase_currents: np.ndarray) -> np.ndarray:
         """Integration-step phase currents (n, 3) -> current samples (m, 3) [A]."""
         samples = self.sampler.process(phase_currents)
