@@ -69,16 +69,18 @@ def point_rows(point) -> tuple[list, float, list]:
             levels[seed] = {str(label(r.fault)): [first_pair_db(s) for s in current_windows(r, noise, rng)]
                             for r in recordings}
         for seed, baseline_seed in zip(SEEDS, SEEDS[1:] + SEEDS[:1]):
-            reference = max(levels[baseline_seed][HEALTHY])  # the machine's healthy level, another noise draw
-            current_rows += [(cls, noise, level, level - reference) for cls, values in levels[seed].items()
-                             for level in values]
+            # the machine's healthy level from another noise draw
+            current_rows += rise_rows(levels[seed], max(levels[baseline_seed][HEALTHY]), noise)
     # the machine with runout and a fluctuating load, through its own noisy probes
     realistic = record(point, faults=REALISTIC_FAULTS, description=load_description(REALISTIC))
     levels = {str(label(r.fault)): [first_pair_db(s) for s in current_windows(r, 0.0, None)] for r in realistic}
-    reference = max(levels[HEALTHY])
-    current_rows += [(f"{REALISTIC} {cls}", REALISTIC, level, level - reference) for cls, values in levels.items()
-                     for level in values]
+    current_rows += rise_rows(levels, max(levels[HEALTHY]), REALISTIC, f"{REALISTIC} ")
     return rows, peak["interior_fatigue_2"] / peak["root_fracture_4"], current_rows
+
+
+def rise_rows(levels: dict, reference: float, noise, prefix: str = "") -> list:
+    """(class, noise, level, level over ``reference``) of every window's first sidebands in ``levels``."""
+    return [(prefix + cls, noise, level, level - reference) for cls, values in levels.items() for level in values]
 
 
 def first_pair_db(signature) -> float:
@@ -132,6 +134,13 @@ CHANGES = """## What changed since the previous evaluation
 """
 
 
+def current_summary(current_rows, cls: str, noise) -> tuple[float, float, float]:
+    """(median f_1 +- f_r level [dB], median rise [dB], share of windows revealing the fault) of a class."""
+    mine = [(level, rise) for c, n, level, rise in current_rows if c == cls and n == noise]
+    return (float(np.median([level for level, _ in mine])), float(np.median([rise for _, rise in mine])),
+            float(np.mean([rise >= CURRENT_RISE_DB for _, rise in mine])))
+
+
 def current_section(current_rows) -> list[str]:
     """What the stator current alone reveals, per class and probe noise."""
     lines = ["## The motor current alone (MCSA)", "",
@@ -150,20 +159,16 @@ def current_section(current_rows) -> list[str]:
     for cls in CLASSES:
         cells = []
         for noise in CURRENT_NOISE:
-            mine = [(level, rise) for c, n, level, rise in current_rows if c == cls and n == noise]
-            share = float(np.mean([rise >= CURRENT_RISE_DB for _, rise in mine]))
-            revealed_by[cls, noise] = share
-            cells.append(f"{np.median([lv for lv, _ in mine]):.1f} / {np.median([r for _, r in mine]):+.1f} / "
-                         f"{share:.1%}")
+            level, rise, revealed_by[cls, noise] = current_summary(current_rows, cls, noise)
+            cells.append(f"{level:.1f} / {rise:+.1f} / {revealed_by[cls, noise]:.1%}")
         lines.append(f"| {cls} | " + " | ".join(cells) + " |")
     lines += ["", f"On {REALISTIC} (its runout, load fluctuation and 0.05 A probes, the same operating points, "
               "the rise over its own healthy windows' highest):", "",
               "| class | f_1 +- f_r median [dB] | rise median [dB] | revealed |", "|---|---|---|---|"]
     for fault in REALISTIC_FAULTS:
-        mine = [(level, rise) for c, n, level, rise in current_rows if c == f"{REALISTIC} {label(fault)}"]
-        revealed_by[REALISTIC, str(label(fault))] = float(np.mean([rise >= CURRENT_RISE_DB for _, rise in mine]))
-        lines.append(f"| {label(fault)} | {np.median([lv for lv, _ in mine]):.1f} | "
-                     f"{np.median([r for _, r in mine]):+.1f} | {revealed_by[REALISTIC, str(label(fault))]:.1%} |")
+        cls = str(label(fault))
+        level, rise, revealed_by[REALISTIC, cls] = current_summary(current_rows, f"{REALISTIC} {cls}", REALISTIC)
+        lines.append(f"| {cls} | {level:.1f} | {rise:+.1f} | {revealed_by[REALISTIC, cls]:.1%} |")
     lines.append("")
     for noise in CURRENT_NOISE:
         shown = [c for c in CLASSES if c != HEALTHY and revealed_by[c, noise] >= 0.95]

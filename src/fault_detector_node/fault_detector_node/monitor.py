@@ -95,6 +95,12 @@ class StreamHistory:
         return np.concatenate([samples for _, _, samples in blocks])[inside], rate
 
 
+def current_history(window: float) -> StreamHistory:
+    """Phase a of the stator currents (``topics.CURRENT_CHANNELS``), where a window's current evidence is read: two
+    windows and 5 s more, since the current stream arrives ahead of the accelerometer windows it is read for."""
+    return StreamHistory("current", keep=2 * window + 5.0)
+
+
 class SpeedHistory(StreamHistory):
     """The motor's speed stream, to look up a window's mean shaft frequency and its speed samples."""
 

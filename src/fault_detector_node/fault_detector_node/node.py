@@ -19,7 +19,7 @@ from .baseline import MachineBaseline
 from .classifier import DEFAULT_MODEL, FaultClassifier, ModelError
 from .labels import VerdictKind
 from .machine import read_nameplate
-from .monitor import SpeedHistory, StreamHistory, WindowMonitor, report_fields, view_fields
+from .monitor import SpeedHistory, StreamHistory, WindowMonitor, current_history, report_fields, view_fields
 
 DESCRIPTION = """fault_detector_node: sideband, time-synchronous-average and phase-portrait diagnostics of
 the gear accelerometer stream (gear/acceleration), with the shaft speed from motor/speed (estimated from the
@@ -91,7 +91,7 @@ class FaultDetectorNode(Node):
         self.create_service(Trigger, "~/declare_healthy", self._declare_healthy)
         self.create_service(Trigger, "~/save_baseline", self._save_baseline)
         self._speed = SpeedHistory()
-        self._current = StreamHistory("current", keep=2 * window + 5.0)  # phase a: the current's evidence
+        self._current = current_history(window)
         self._report_pub = self.create_publisher(FaultReport, topics.DETECTOR_REPORT,
                                                  topics.GRAPH_TOPICS[topics.DETECTOR_REPORT].qos)
         self._view_pub = self.create_publisher(WindowView, topics.DETECTOR_WINDOW,

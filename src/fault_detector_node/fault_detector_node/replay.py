@@ -21,7 +21,7 @@ from .baseline import MachineBaseline
 from .classifier import DEFAULT_MODEL, FaultClassifier, ModelError
 from .labels import FaultLabel, VerdictKind
 from .machine import nameplate_of, read_nameplate
-from .monitor import SpeedHistory, StreamHistory, WindowMonitor, report_fields
+from .monitor import SpeedHistory, WindowMonitor, current_history, report_fields
 
 ACCEL = topics.absolute(topics.GEAR_ACCELERATION)
 SPEED = topics.absolute(topics.MOTOR_SPEED)
@@ -51,7 +51,7 @@ def replay(path: str, window: float = 1.0, overlap: float = 0.5, channel: str = 
     classifier = FaultClassifier.load(model)
     monitor = None  # made at the first accelerometer block, when the bag's description has been read
     speed = SpeedHistory()
-    current = StreamHistory("current", keep=2 * window + 5.0)
+    current = current_history(window)
     reports, truth = [], []
     expected = {name: topics.GRAPH_TOPICS[topics.relative(name)].msgtype for name in (ACCEL, SPEED, CURRENT, TRUTH)}
     for n, item in enumerate(read_messages(path, bag)):
