@@ -24,7 +24,7 @@ def main():
     out = sim.advance(sim.blocks_of(2.0))
     accel = out.samples[:, [1, 3]]  # pinion y, gear y
     current = out.currents[:, 0]
-    current_rate = sim.motor.probes.probes.output_rate
+    current_rate = sim.motor.probes.parameters.output_rate
     fr = float(out.fine.pinion_speed.mean() / (2 * np.pi))
     every = int(round(sim.config.integration_rate / 1000.0))
     speed = out.fine.pinion_speed[::every]  # the motor/speed stream's 1 kHz

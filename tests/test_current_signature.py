@@ -18,7 +18,7 @@ from drivetrain_interfaces.msg import FaultReport
 from fault_detector_node.classifier import Verdict
 from fault_detector_node.labels import VerdictKind
 from fault_detector_node.monitor import (SpeedHistory, StreamHistory, WindowMonitor, current_fields,
-                                         report_fields)
+                                         current_history, report_fields)
 from fault_detector_node.spectrum import amplitude_spectrum
 
 RATE = 20000.0
@@ -115,6 +115,16 @@ def test_a_current_window_is_given_only_where_the_stream_covers_it_without_a_gap
     other_rate = history(samples)
     other_rate.add(Waveform(np.zeros((50, 3)), RATE / 2, 20000, topics.CURRENT_CHANNELS, ("A",) * 3, 0))
     assert other_rate.window(1.5, 2.5) is None  # a window over two rates is no window
+
+
+def test_the_detector_s_current_history_keeps_two_windows_and_5_s_and_names_the_current():
+    kept = current_history(1.0)
+    for first in range(0, 8 * int(RATE), 1000):  # 8 s of current
+        kept.add(Waveform(np.ones((1000, 3)), RATE, first, topics.CURRENT_CHANNELS, ("A",) * 3, 0))
+    # the blocks kept start at most 7 s before the last one (7.95 s)
+    assert kept.window(0.95, 1.95) is not None and kept.window(0.9, 1.9) is None
+    went_back = kept.add(Waveform(np.ones((10, 3)), RATE, 0, topics.CURRENT_CHANNELS, ("A",) * 3, 0))
+    assert went_back.startswith("current stream went back")
 
 
 @pytest.fixture(scope="module")

@@ -56,7 +56,8 @@ CURRENT_TESTS = tuple(f"tests/test_current_signature.py::{name}" for name in (
     "test_a_window_without_a_supply_line_or_a_shaft_frequency_gives_no_signature",
     "test_the_report_carries_the_current_s_evidence_under_its_field_names",
     "test_a_current_window_is_given_only_where_the_stream_covers_it_without_a_gap",
-    "test_the_monitor_reports_the_current_s_sidebands_over_each_window_it_judges"))
+    "test_the_monitor_reports_the_current_s_sidebands_over_each_window_it_judges",
+    "test_the_detector_s_current_history_keeps_two_windows_and_5_s_and_names_the_current"))
 TARGETS = [
     Target("drivetrain_model", "geometry.py", STIFFNESS_TESTS),
     Target("drivetrain_model", "faults.py", STIFFNESS_TESTS),
@@ -315,7 +316,7 @@ EXPLANATIONS: dict[str, dict[str, str]] = {
         "x_view_fields#30": "not killed: taking every other point differs only for windows under 2 x PHASE_POINTS "
         "= 4000 samples (the node's windows are 0.2-10 s at 20 kHz, 4000 and more), where the view would carry "
         "half the points",
-        **_same(BOUNDARY, "x.StreamHistory.add#18", "x.StreamHistory.add#35", "x.SpeedHistory.shaft_frequency#27",
+        **_same(BOUNDARY, "x.StreamHistory.add#18", "x.SpeedHistory.shaft_frequency#27",
                 "x.WindowMonitor._analyse#64", "x.WindowMonitor._analyse#132", "x.WindowMonitor._analyse#133",
                 "x.StreamHistory.window#33", "x.StreamHistory.window#37"),
         **_same("equivalent: skipping the blocks outside [t0, t1) only saves time; a block it keeps contributes "
@@ -330,6 +331,7 @@ EXPLANATIONS: dict[str, dict[str, str]] = {
                 "x.StreamHistory.window#6", "x.StreamHistory.window#8", "x.StreamHistory.window#10",
                 "x.StreamHistory.window#11", "x.StreamHistory.window#15"),
         "x.StreamHistory.samples#36": "equivalent: searchsorted's default side is 'left'",
+        "x_current_history#8": "not killed: 2 / window is 2 window for the 1 s window the test takes",
         **_same("not killed: one rate throughout in every test stream (a block of another rate restarts the "
                 "history's coverage in practice, since its span does not join)", "x.StreamHistory.window#16",
                 "x.StreamHistory.window#20", "x.StreamHistory.window#23"),

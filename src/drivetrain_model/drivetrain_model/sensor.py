@@ -164,13 +164,13 @@ class SensorChain:
 class CurrentProbes:
     """The stator current samples of the three phases from the motor's integration-step phase currents."""
 
-    def __init__(self, fine_rate: float, probes: CurrentSensorParameters):
-        self.probes = probes
-        self.sampler = AntiAliasedSampler(fine_rate, probes.output_rate, 3, probes.noise_std, probes.seed)
+    def __init__(self, fine_rate: float, parameters: CurrentSensorParameters):
+        self.parameters = parameters
+        self.sampler = AntiAliasedSampler(fine_rate, parameters.output_rate, 3, parameters.noise_std, parameters.seed)
 
     def process(self, phase_currents: np.ndarray) -> np.ndarray:
         """Integration-step phase currents (n, 3) -> current samples (m, 3) [A]."""
         samples = self.sampler.process(phase_currents)
-        if self.probes.adc_range:
-            samples = quantise(samples, self.probes.adc_range, self.probes.adc_bits)
+        if self.parameters.adc_range:
+            samples = quantise(samples, self.parameters.adc_range, self.parameters.adc_bits)
         return samples
