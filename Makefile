@@ -23,6 +23,7 @@ figures: setup
 # Long evaluations: scripts with committed reports, not tests.
 calibrate: setup
 	@$(RUN) python -m drivetrain_lab.calibration
+	@$(RUN) python -m drivetrain_lab.tooth_calibration
 
 evaluate: setup
 	@$(RUN) python -m drivetrain_lab.evaluation

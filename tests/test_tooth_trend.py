@@ -2,8 +2,12 @@
 import numpy as np
 import pytest
 
-from fault_detector_node.tooth_trend import (HORIZONS, MARGIN, SPAN, ToothBaseline, ToothTrend, aligned, departure,
-                                             learn_tooth_baseline, learnable, pinion_average)
+from fault_detector_node.classifier import Verdict
+from fault_detector_node.labels import FaultLabel, VerdictKind
+from fault_detector_node.monitor import tooth_verdict
+from fault_detector_node.tooth_trend import (HORIZONS, MARGIN, SIGNATURE_PITCHES, SIGNATURE_POINTS, SPAN, Departure,
+                                             ToothBaseline, ToothSignatures, ToothTrend, aligned, departure,
+                                             learn_tooth_baseline, learnable, pinion_average, signature, similarity)
 
 ZP, ZW, PER_PITCH = 21, 57, 48
 POINTS = ZP * PER_PITCH
@@ -154,3 +158,70 @@ def test_the_trend_reports_the_horizon_that_stands_highest_over_its_threshold():
     assert found[-1].departs and found[-1].departure == pytest.approx(found[-2].departure)
     strict_long = ToothTrend(ToothBaseline(tuple(template), ((short, 1.0), (long, 1e3)), 1), ZP)
     assert {strict_long.add(departing).horizon for _ in range(long)} == {short}
+
+
+def tooth_departure(points: int, teeth: int, tooth: int, frequency: float, decay: float) -> np.ndarray:
+    """A departure on one tooth: a burst ringing at ``frequency`` [cycles per pitch] from the start of pitch
+    ``tooth``, decaying by e every ``decay`` pitches, as a tooth's impact rings the mesh."""
+    pitch = np.arange(points) / (points / teeth) - tooth
+    pitch = np.where(pitch < -teeth / 2, pitch + teeth, pitch)
+    return np.where(pitch >= 0, np.exp(-np.maximum(pitch, 0) / decay) * np.sin(2 * np.pi * frequency * pitch), 0.0)
+
+
+def test_a_departure_s_signature_is_its_shape_wherever_the_tooth_and_whatever_its_size_or_machine():
+    one = signature(tooth_departure(POINTS, ZP, 4, 2.3, 0.8), ZP)
+    assert one.shape == (SIGNATURE_PITCHES * SIGNATURE_POINTS,) and np.linalg.norm(one) == pytest.approx(1.0)
+    # another tooth, three times the size, a window turned by a fraction of a pitch, 25 teeth at 40 points a pitch
+    assert similarity(one, signature(3 * tooth_departure(POINTS, ZP, 15, 2.3, 0.8), ZP)) > 0.999
+    assert similarity(one, signature(rotated(tooth_departure(POINTS, ZP, 9, 2.3, 0.8), 17.4), ZP)) > 0.99
+    assert similarity(one, signature(tooth_departure(25 * 40, 25, 7, 2.3, 0.8), 25)) > 0.99
+    assert similarity(one, signature(tooth_departure(POINTS, ZP, 4, 3.1, 0.8), ZP)) < 0.5  # another ringing
+    assert similarity(one, one) == pytest.approx(1.0)
+
+
+def signatures_of(*shapes: tuple[str, float, float], threshold: float = 0.8) -> ToothSignatures:
+    return ToothSignatures(tuple(FaultLabel.parse(label) for label, _, _ in shapes),
+                           tuple(tuple(signature(tooth_departure(POINTS, ZP, 3, f, d), ZP)) for _, f, d in shapes),
+                           threshold)
+
+
+def test_tooth_signatures_name_the_most_alike_template_and_the_nearest_other_type():
+    known = signatures_of(("root_fracture_2", 2.3, 0.8), ("root_fracture_3", 2.3, 1.6), ("flank_fracture_2", 3.1, 0.8))
+    found = known.match(signature(tooth_departure(POINTS, ZP, 11, 2.3, 1.5), ZP))
+    assert found.label == FaultLabel("root_fracture", 3) and found.similarity > 0.99
+    assert found.other_type == "flank_fracture" and found.other_similarity < 0.6
+    assert ToothSignatures.from_dict(known.to_dict()) == known
+
+
+@pytest.mark.parametrize("change, reason", [
+    (lambda d: d.pop("threshold"), "incomplete"), (lambda d: d.update(threshold=1.5), "threshold is in"),
+    (lambda d: d.update(labels=["root_fracture_2", "root_fracture_3"]), "labelled finite templates"),
+    (lambda d: d.update(labels=["root_fracture_2", "crack_9"]), "malformed"),
+    (lambda d: d["templates"][0].__setitem__(3, float("nan")), "finite"),
+    (lambda d: d.update(labels=["root_fracture_2", "root_fracture_3"], templates=d["templates"][:2]),
+     "two fault types")])
+def test_damaged_tooth_signatures_are_refused_with_the_reason(change, reason):
+    data = signatures_of(("root_fracture_2", 2.3, 0.8), ("root_fracture_3", 2.3, 1.6),
+                         ("flank_fracture_2", 3.1, 0.8)).to_dict()
+    change(data)
+    with pytest.raises(ValueError, match=reason):
+        ToothSignatures.from_dict(data)
+
+
+def test_a_departing_tooth_is_named_by_its_shape_only_where_it_is_as_alike_as_the_calibration_s_machines():
+    known = signatures_of(("root_fracture_2", 2.3, 0.8), ("flank_fracture_4", 3.1, 0.8))
+    healthy = Verdict(VerdictKind.HEALTHY, "", 0, 0.9, 1.2, "features within the healthy range")
+    typed = Verdict(VerdictKind.FAULT, "flank_fracture", 2, 0.9, 30.0, "flank_fracture stage 2")
+
+    def found(frequency: float, departs: bool = True) -> Departure:
+        return Departure(9.0 if departs else 2.0, 4.0, 5, 5, tooth_departure(POINTS, ZP, 8, frequency, 0.8))
+
+    named = tooth_verdict(healthy, found(2.3), known, ZP)
+    assert (named.verdict, named.fault_type, named.stage) == (VerdictKind.FAULT, "root_fracture", 2)
+    assert named.confidence > 0.99 and "by its tooth's departure" in named.summary
+    assert tooth_verdict(typed, found(2.3), known, ZP).fault_type == "root_fracture"  # the shape over the features
+    unknown = tooth_verdict(healthy, found(1.4), known, ZP)  # a shape the calibration has not seen
+    assert unknown.verdict is VerdictKind.UNDETERMINED and "type undetermined" in unknown.summary
+    assert tooth_verdict(typed, found(1.4), known, ZP) == typed
+    assert tooth_verdict(healthy, found(2.3, departs=False), known, ZP) == healthy
+    assert tooth_verdict(healthy, found(2.3), None, ZP).verdict is VerdictKind.UNDETERMINED

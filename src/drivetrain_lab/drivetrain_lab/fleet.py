@@ -291,6 +291,19 @@ def dask_client(workers: int | None = None, scheduler: str | None = None):
         yield client
 
 
+def runs_of(out: Path, specs: list[RunSpec], version: str) -> dict:
+    """The manifest rows of the runs of ``specs`` at code version ``version``, by their summary (the directory may
+    also hold the runs of other sweeps and code versions)."""
+    wanted = {spec.run_id(version) for spec in specs}
+    latest = {}
+    for line in (out / "manifest.jsonl").read_text().splitlines():
+        row = json.loads(line)
+        if row["run_id"] in wanted:
+            latest[(row["drivetrain"], row["seed"], row["fault"], json.dumps(row["operating_point"], sort_keys=True),
+                    row["duration"])] = row
+    return latest
+
+
 def run_sweep(specs: list[RunSpec], out: Path, client) -> list[dict]:
     """Every run of ``specs`` not done yet, on the Dask ``client``'s cluster; returns the manifest rows of the
     runs done now."""

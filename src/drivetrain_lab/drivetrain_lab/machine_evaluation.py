@@ -11,7 +11,6 @@ same condition is then judged with that baseline, and without it. Writes docs/ma
 from __future__ import annotations
 
 import argparse
-import json
 import time
 from collections import defaultdict
 from pathlib import Path
@@ -20,7 +19,7 @@ from fault_detector_node.labels import FaultLabel, VerdictKind
 from fault_detector_node.replay import replay
 from fault_detector_node.tooth_trend import HORIZONS
 
-from .fleet import RunSpec, add_cluster_arguments, code_version, dask_client, read_sweep, run_sweep
+from .fleet import RunSpec, add_cluster_arguments, code_version, dask_client, read_sweep, run_sweep, runs_of
 
 ROOT = Path(__file__).resolve().parents[3]  # the repository's, from the source tree (the build links to it)
 SWEEPS = ("sweeps/machine_healthy.yaml", "sweeps/machine_faults.yaml")
@@ -53,23 +52,10 @@ def rates(reports: list[dict], truth: FaultLabel) -> dict:
             "settled": len(settled), "detected_settled": settled_alarm / len(settled) if settled else float("nan")}
 
 
-def manifest(out: Path, specs: list[RunSpec], version: str) -> dict:
-    """The manifest rows of the runs of ``specs`` at code version ``version``, by their summary (the directory may
-    also hold the runs of other sweeps and code versions)."""
-    wanted = {spec.run_id(version) for spec in specs}
-    latest = {}
-    for line in (out / "manifest.jsonl").read_text().splitlines():
-        row = json.loads(line)
-        if row["run_id"] in wanted:
-            latest[(row["drivetrain"], row["seed"], row["fault"], json.dumps(row["operating_point"], sort_keys=True),
-                    row["duration"])] = row
-    return latest
-
-
 def evaluate_operating(out: Path, specs: list[RunSpec], version: str) -> dict:
     """{operating point (JSON): {fault: rates}}: the calibration's machine judged as calibrated."""
     results = defaultdict(dict)
-    for (_, _, fault, point, _), row in sorted(manifest(out, specs, version).items()):
+    for (_, _, fault, point, _), row in sorted(runs_of(out, specs, version).items()):
         results[point][fault] = rates(replay(str(out / row["bag"])).reports, FaultLabel.parse(fault))
     return dict(results)
 
@@ -77,7 +63,7 @@ def evaluate_operating(out: Path, specs: list[RunSpec], version: str) -> dict:
 def evaluate(out: Path, specs: list[RunSpec], version: str) -> dict:
     """{(drivetrain, seed, operating point JSON): {"healthy": {...}, "faults": {label: {"calibration": rates,
     "baseline": rates}}}}: a machine under one condition, its baseline declared under it."""
-    latest = {(d, s, p, f): row for (d, s, f, p, _), row in manifest(out, specs, version).items()}
+    latest = {(d, s, p, f): row for (d, s, f, p, _), row in runs_of(out, specs, version).items()}
     machines = sorted({(d, s, p) for d, s, p, _ in latest})
     results = {}
     for drivetrain, seed, point in machines:
@@ -127,9 +113,12 @@ def write_report(results: dict, operating: dict, path: Path, seconds: float) -> 
              "the node's `~/declare_healthy`), every later window and every fault recording of the same machine under"
              " the same condition judged against them: the features' distance from its healthy windows, and the tooth"
              " trend (a pinion pitch's departure from its healthy synchronous average, the wheel's taken out, over "
-             "the last judged windows; `fault_detector_node/tooth_trend.py`), whose detections the features do not "
-             "type ('fault, type undetermined'). Rates are of the judged windows (no verdict during the start's ramp "
-             "or outside the speeds the model or the baseline covers).", ""]
+             "the last judged windows; `fault_detector_node/tooth_trend.py`). A departing tooth is named by its "
+             "departure's shape where that is as alike one of the tooth signatures as the calibration's machines are"
+             " to each other (`make calibrate`'s `drivetrain_lab.tooth_calibration`: paper_realistic seeds 11 and 12 "
+             "at the rated supply, never judged here); otherwise its features type it, or it is 'fault, type "
+             "undetermined'. Rates are of the judged windows (no verdict during the start's ramp or outside the "
+             "speeds the model or the baseline covers).", ""]
     for (drivetrain, seed, point), entry in results.items():
         h = entry["healthy"]
         lines += [f"## {drivetrain}, seed {seed}, {condition(point)}", "",

@@ -26,6 +26,7 @@ import numpy as np
 
 from .analysis import WindowFeatures
 from .labels import FaultLabel, VerdictKind
+from .tooth_trend import ToothSignatures
 
 FEATURE_NAMES = ("mean_sideband_db", "max_sideband_db", "sideband_extent", "log_kurtosis", "log_crest_factor",
                  "log_fm4", "mesh_to_second_mesh_db", "second_mesh_sideband_db", "entry_transient_deficit")
@@ -78,6 +79,9 @@ class FaultClassifier:
         self.log_priors = np.log(np.array(model["priors"]))
         # shaft frequencies the calibration covered, with a 10 % margin
         self.shaft_frequency_range = tuple(model.get("shaft_frequency_range_hz", (0.0, float("inf"))))
+        # the shapes that name a tooth's departure from a machine's own healthy average (tooth_calibration)
+        signatures = model.get("tooth_signatures")
+        self.tooth_signatures = ToothSignatures.from_dict(signatures) if signatures is not None else None
 
     @classmethod
     def load(cls, path: str | Path = DEFAULT_MODEL) -> "FaultClassifier":

@@ -25,7 +25,7 @@ from .classifier import FaultClassifier, Verdict
 from .current_signature import CurrentSignature, current_signature
 from .labels import VerdictKind
 from .order_tracking import order_tracked
-from .tooth_trend import Departure, ToothTrend, pinion_average
+from .tooth_trend import Departure, ToothSignatures, ToothTrend, pinion_average, signature
 
 
 class StreamHistory:
@@ -211,16 +211,32 @@ def current_fields(signature: CurrentSignature | None) -> dict:
             "current_floor_db": signature.floor_db}
 
 
-def tooth_verdict(verdict: Verdict, found: Departure) -> Verdict:
-    """The classifier's verdict with the tooth trend's evidence: a window whose features lie within the machine's
-    healthy range while a tooth departs from its healthy average is a fault whose type the features do not tell."""
-    if verdict.verdict is not VerdictKind.HEALTHY or not found.departs:
+def tooth_verdict(verdict: Verdict, found: Departure, signatures: ToothSignatures | None,
+                  pinion_teeth: int) -> Verdict:
+    """The classifier's verdict with the tooth trend's evidence. A tooth that departs from the machine's healthy
+    average is named by its departure's shape where that is as alike a calibrated fault's as the calibration's
+    machines are to each other (``ToothSignatures``): on a machine whose own errors outweigh a crack in the
+    features, the shape tells the fault where they cannot. Otherwise a window whose features lie within the
+    machine's healthy range while a tooth departs is a fault whose type the features do not tell."""
+    if not found.departs:
+        return verdict
+    evidence = (f"a tooth departs from this machine's healthy average ({found.departure:.1f} > "
+                f"{found.threshold:.1f} over the last {found.windows} windows)")
+    if signatures is not None:
+        match = signatures.match(signature(found.deviation, pinion_teeth))
+        if match.similarity >= signatures.threshold:
+            label = match.label
+            return Verdict(VerdictKind.FAULT, label.fault_type, label.stage, match.similarity,
+                           verdict.healthy_distance,
+                           f"{label.fault_type} stage {label.stage} by its tooth's departure, {match.similarity:.2f} "
+                           f"alike the calibration's {label} (the most alike {match.other_type} "
+                           f"{match.other_similarity:.2f}); {evidence}; the features: {verdict.summary}")
+    if verdict.verdict is not VerdictKind.HEALTHY:
         return verdict
     return Verdict(VerdictKind.UNDETERMINED, "", 0, float(min(1.0, 1.0 - found.threshold / (2 * found.departure))),
                    verdict.healthy_distance,
-                   f"fault; type undetermined: a tooth departs from this machine's healthy average "
-                   f"({found.departure:.1f} > {found.threshold:.1f} over the last {found.windows} windows) while the "
-                   f"features lie within its healthy range (distance {verdict.healthy_distance:.1f})")
+                   f"fault; type undetermined: {evidence} while the features lie within its healthy range (distance "
+                   f"{verdict.healthy_distance:.1f})")
 
 
 PHASE_POINTS = 2000  # at most, of a window's phase portrait in its view
@@ -439,7 +455,7 @@ class WindowMonitor:
                 self.tooth_trend.clear()  # the trend averages consecutive judged windows
             else:
                 tooth = self.tooth_trend.add(average())
-                verdict = tooth_verdict(verdict, tooth)
+                verdict = tooth_verdict(verdict, tooth, self.classifier.tooth_signatures, self.settings.pinion_teeth)
         looks_healthy = verdict is None or verdict.verdict is VerdictKind.HEALTHY
         if self.baseline is None and not why and looks_healthy and len(self._learning) < self.baseline_windows:
             # the phase-portrait and NA4 baseline: the first steady windows that look healthy

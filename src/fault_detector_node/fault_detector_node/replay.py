@@ -10,7 +10,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from drivetrain_bags.bag import BagError, BagReport, read_messages
 from drivetrain_ros import topics
@@ -37,6 +37,7 @@ class ReplayResult:
     truth: list  # (first_sample_index, FaultLabel)
     bag: BagReport
     baseline: MachineBaseline | None = None  # the machine's baseline learned from the declared windows
+    departures: list = field(default_factory=list)  # (report index, tooth_trend.Departure) of every judged window
 
 
 def replay(path: str, window: float = 1.0, overlap: float = 0.5, channel: str = DEFAULT_CHANNEL,
@@ -52,7 +53,7 @@ def replay(path: str, window: float = 1.0, overlap: float = 0.5, channel: str = 
     monitor = None  # made at the first accelerometer block, when the bag's description has been read
     speed = SpeedHistory()
     current = current_history(window)
-    reports, truth = [], []
+    reports, truth, departures = [], [], []
     expected = {name: topics.GRAPH_TOPICS[topics.relative(name)].msgtype for name in (ACCEL, SPEED, CURRENT, TRUTH)}
     for n, item in enumerate(read_messages(path, bag)):
         if progress is not None and n % 200 == 0:
@@ -90,27 +91,31 @@ def replay(path: str, window: float = 1.0, overlap: float = 0.5, channel: str = 
                 monitor.use_baseline(baseline)
             if declare_healthy:
                 monitor.declare_healthy(declare_healthy)
-        learned = take(monitor.add(block, speed, current if len(current) else None), reports, bag, monitor.rate,
-                       learned)
+        learned = take(monitor.add(block, speed, current if len(current) else None), reports, departures, bag,
+                       monitor.rate, learned)
     if monitor is not None:
-        learned = take(monitor.flush(speed, current if len(current) else None), reports, bag, monitor.rate, learned)
+        learned = take(monitor.flush(speed, current if len(current) else None), reports, departures, bag,
+                       monitor.rate, learned)
     for topic in (ACCEL, TRUTH):
         if topic not in bag.topics:
             bag.problems.append(f"the bag has no {topic} (it has: {', '.join(sorted(bag.topics)) or 'nothing'})")
     if monitor is not None and monitor.learning is not None:
         bag.problems.append(f"the bag ended {monitor.learning[0]} windows into the {monitor.learning[1]} declared "
                             "healthy: no baseline learned")
-    return ReplayResult(reports, truth, bag, learned)
+    return ReplayResult(reports, truth, bag, learned, departures)
 
 
-def take(events: list, reports: list, bag: BagReport, rate: float,
+def take(events: list, reports: list, departures: list, bag: BagReport, rate: float,
          learned: MachineBaseline | None) -> MachineBaseline | None:
-    """The monitor's events into the reports and the bag's problems; returns the baseline learned so far."""
+    """The monitor's events into the reports, the tooth departures and the bag's problems; returns the baseline
+    learned so far."""
     for event in events:
         learned = event.learned or learned
         if event.problem:
             bag.problems.append(event.problem)
         if event.report is not None:
+            if event.tooth is not None:
+                departures.append((len(reports), event.tooth))
             reports.append(dict(report_fields(event), time_s=event.window_start / rate))
     return learned
 

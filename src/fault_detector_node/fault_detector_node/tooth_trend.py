@@ -25,9 +25,11 @@ from __future__ import annotations
 
 import math
 from collections import deque
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
+
+from .labels import FaultLabel
 
 SEPARATION_ROUNDS = 4  # alternating averages over the two shafts (exact to 1e-4 of the wheel's part in 4)
 ALIGNMENT_UPSAMPLING = 8  # the alignment's grid: eighths of a sample within one of the peak, then interpolated
@@ -37,6 +39,10 @@ HORIZONS = (5, 40)
 OTHERS_PER_JUDGED = 2  # declared windows outside a judged span, per window in it, to learn a horizon's threshold
 SPAN = 2  # adjacent pitches a departure is summed over: a tooth is in mesh for about 1.6 pitches
 MARGIN = 1.3  # the threshold over the largest departure of the declared windows, each against the others
+# A departure's signature: the departing span with three pitches either side (a tooth's mesh rings on into the
+# next pitches), resampled to the same points per pitch on any machine
+SIGNATURE_PITCHES = SPAN + 6
+SIGNATURE_POINTS = 48  # per pitch
 
 
 def pinion_average(angle_samples: np.ndarray, points: int, pinion_teeth: int, wheel_teeth: int) -> np.ndarray:
@@ -89,12 +95,38 @@ def aligned(average: np.ndarray, template: np.ndarray) -> np.ndarray:
     return rotated * float(template @ template) / fit if fit > 0 else rotated
 
 
+def span_energies(deviation: np.ndarray, pinion_teeth: int) -> np.ndarray:
+    """The energy of ``deviation`` over each SPAN adjacent pitches, by the first of them."""
+    energy = (deviation.reshape(pinion_teeth, -1) ** 2).sum(axis=1)
+    return sum(np.roll(energy, -j) for j in range(SPAN))
+
+
 def departure(deviation: np.ndarray, pinion_teeth: int) -> float:
     """The largest energy of ``deviation`` over SPAN adjacent pitches, over the median such energy."""
-    energy = (deviation.reshape(pinion_teeth, -1) ** 2).sum(axis=1)
-    spans = sum(np.roll(energy, -j) for j in range(SPAN))
+    spans = span_energies(deviation, pinion_teeth)
     median = float(np.median(spans))
     return float(spans.max() / median) if median > 0 else 0.0
+
+
+def signature(deviation: np.ndarray, pinion_teeth: int) -> np.ndarray:
+    """The shape of a departure: ``deviation`` over SIGNATURE_PITCHES pitches centred on its departing span, at
+    SIGNATURE_POINTS a pitch, of unit norm (the fault's size and the load scale a departure, not its shape)."""
+    n = deviation.shape[0]
+    per_pitch = n // pinion_teeth
+    departing = int(np.argmax(span_energies(deviation, pinion_teeth)))
+    first = (departing - (SIGNATURE_PITCHES - SPAN) // 2) * per_pitch
+    span = deviation[np.arange(first, first + SIGNATURE_PITCHES * per_pitch) % n]
+    at = np.arange(SIGNATURE_PITCHES * SIGNATURE_POINTS) * (per_pitch / SIGNATURE_POINTS)
+    shape = np.interp(at, np.arange(span.shape[0]), span)
+    norm = float(np.linalg.norm(shape))
+    return shape / norm if norm > 0 else shape
+
+
+def similarity(a: np.ndarray, b: np.ndarray) -> float:
+    """The largest cross-correlation of two signatures over every shift (the departing span is found to a pitch,
+    and a window's average is aligned to the baseline's, not to the teeth): 1 for the same shape."""
+    size = 2 * a.shape[0]
+    return float(np.max(np.fft.irfft(np.fft.rfft(a, size) * np.conj(np.fft.rfft(b, size)), size)))
 
 
 def template_of(averages: list[np.ndarray]) -> np.ndarray:
@@ -174,6 +206,7 @@ class Departure:
     threshold: float
     horizon: int  # [windows]
     windows: int  # the windows it was averaged over (fewer than the horizon only for the shortest)
+    deviation: np.ndarray = field(default=None, compare=False, repr=False)  # the average departure over them
 
     @property
     def departs(self) -> bool:
@@ -203,10 +236,67 @@ class ToothTrend:
             if i and recent.shape[0] < horizon:
                 break
             span = recent[-horizon:]
-            found.append(Departure(departure(span.mean(axis=0), self.pinion_teeth), threshold, horizon,
-                                   span.shape[0]))
+            mean = span.mean(axis=0)
+            found.append(Departure(departure(mean, self.pinion_teeth), threshold, horizon, span.shape[0], mean))
         return max(found, key=lambda d: d.departure / d.threshold)
 
     @property
     def windows(self) -> int:
         return len(self._deviations)
+
+
+@dataclass(frozen=True)
+class SignatureMatch:
+    """The templates nearest a departure's signature: the best one's label, and how alike the best of another
+    fault type is."""
+
+    label: FaultLabel
+    similarity: float
+    other_type: str  # the fault type of the most alike template of another type
+    other_similarity: float
+
+
+@dataclass(frozen=True)
+class ToothSignatures:
+    """Departure signatures of known faults (``signature``), each labelled, from the calibration's recordings:
+    several per label, one per calibration machine, since a machine's own errors change a departure's shape as
+    much as a neighbouring stage does. A departure is named by its most alike template when it is at least
+    ``threshold`` alike; less alike, it is a shape the calibration has not seen (another machine's, another
+    speed's)."""
+
+    labels: tuple[FaultLabel, ...]
+    templates: tuple[tuple[float, ...], ...]
+    threshold: float
+
+    def __post_init__(self):
+        if not self.labels or len(self.labels) != len(self.templates) or \
+                len({len(t) for t in self.templates}) != 1 or len(self.templates[0]) != \
+                SIGNATURE_PITCHES * SIGNATURE_POINTS or not np.all(np.isfinite(self.templates)):
+            raise ValueError(f"tooth signatures are labelled finite templates of {SIGNATURE_PITCHES} pitches at "
+                             f"{SIGNATURE_POINTS} points each: calibrate them again")
+        if len({label.fault_type for label in self.labels}) < 2:
+            raise ValueError("tooth signatures need templates of at least two fault types")
+        if not 0 < self.threshold <= 1:
+            raise ValueError(f"the tooth signatures' similarity threshold is in (0, 1], got {self.threshold}")
+
+    def to_dict(self) -> dict:
+        return {"labels": [str(label) for label in self.labels], "templates": [list(t) for t in self.templates],
+                "threshold": self.threshold}
+
+    @classmethod
+    def from_dict(cls, data: dict) -> "ToothSignatures":
+        """ValueError names what is wrong."""
+        try:
+            return cls(tuple(FaultLabel.parse(label) for label in data["labels"]),
+                       tuple(tuple(float(v) for v in t) for t in data["templates"]), float(data["threshold"]))
+        except (KeyError, TypeError, AttributeError, ValueError) as error:
+            raise ValueError(f"the tooth signatures are incomplete or malformed ({type(error).__name__}: "
+                             f"{error})") from None
+
+    def match(self, shape: np.ndarray) -> SignatureMatch:
+        alike = [similarity(shape, np.asarray(t)) for t in self.templates]
+        best = int(np.argmax(alike))
+        fault_type = self.labels[best].fault_type
+        other_similarity, other = max((s, label.fault_type) for s, label in zip(alike, self.labels)
+                                      if label.fault_type != fault_type)
+        return SignatureMatch(self.labels[best], alike[best], other, other_similarity)
