@@ -4,7 +4,8 @@ Prints window_ms: the median over 30 windows of a TRF stage 3 signal, after a wa
 window order-tracked first from the 1 kHz speed stream (as the detector takes every window the stream covers),
 the tooth trend against a machine baseline (the pinion average with the wheel's part taken out, aligned and
 compared over both horizons; the baseline's template here is a window's own average, which costs the same as a
-healthy one), and the motor current's sidebands over the same span (phase a, 20 kHz).
+healthy one, and with thresholds every window departs over, so that every window's departure is matched against
+the packaged tooth signatures), and the motor current's sidebands over the same span (phase a, 20 kHz).
 """
 import statistics
 import time
@@ -16,6 +17,7 @@ from drivetrain_model.faults import Fault
 from fault_detector_node.analysis import AnalysisSettings, analyse_window, learn_baseline
 from fault_detector_node.classifier import FaultClassifier
 from fault_detector_node.current_signature import current_signature
+from fault_detector_node.monitor import tooth_verdict
 from fault_detector_node.order_tracking import order_tracked
 from fault_detector_node.tooth_trend import HORIZONS, ToothBaseline, ToothTrend, pinion_average
 
@@ -41,7 +43,7 @@ def main():
         template = pinion_average(signals["angle"], settings.tsa_points, settings.pinion_teeth, settings.wheel_teeth)
         trend = ToothTrend(ToothBaseline(tuple(template), tuple((h, 1.0) for h in HORIZONS), 1), settings.pinion_teeth)
         for _ in range(HORIZONS[-1]):  # every horizon read
-            trend.add(template)
+            trend.add(template, fr)
         trends.append(trend)
     times = []
     for i in range(33):
@@ -50,9 +52,10 @@ def main():
         for c in range(2):
             window, mean = order_tracked(accel[start:start + rate, c], rate, start / rate, speed_t, speed)
             features, signals = analyse_window(window, rate, mean, baseline=baselines[c])
-            classifier.classify(features)
-            trends[c].add(pinion_average(signals["angle"], settings.tsa_points, settings.pinion_teeth,
-                                         settings.wheel_teeth))
+            verdict = classifier.classify(features)
+            found = trends[c].add(pinion_average(signals["angle"], settings.tsa_points, settings.pinion_teeth,
+                                                 settings.wheel_teeth), mean)
+            tooth_verdict(verdict, found, classifier.tooth_signatures, settings.pinion_teeth)
         first = int(start / rate * current_rate)
         current_signature(current[first:first + int(current_rate)], current_rate, mean)
         if i >= 3:

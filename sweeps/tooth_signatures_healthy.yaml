@@ -1,8 +1,10 @@
 # The healthy recordings the tooth signatures are calibrated with (drivetrain_lab.tooth_calibration): the
-# paper_realistic machine with imperfection seeds the evaluation never uses (it takes seeds 1 and 2), healthy for
-# 70 s after its start, the first 60.5 s to declare healthy.
+# paper_realistic machine with imperfection seeds the evaluation never uses (it takes seeds 1 and 2), at three
+# steady supplies over the span the evaluation's sweep covers (50-60 Hz), healthy for 70 s after its start, the
+# first 60.5 s to declare healthy.
 drivetrains: [paper_realistic]
 faults: [healthy]
-seeds: [11, 12]
+operating_points: [{supply_frequency: 50.0}, {supply_frequency: 55.0}, {supply_frequency: 60.0}]
+seeds: [11, 12, 13, 14]
 settle: 4.0
 duration: 70.0

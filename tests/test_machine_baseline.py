@@ -130,8 +130,9 @@ def test_the_node_learns_when_declared_healthy_saves_and_loads_the_baseline_at_t
 
 
 def test_a_stage_2_crack_too_small_for_the_features_departs_from_the_machine_s_own_healthy_average(tmp_path):
-    """paper_realistic, one machine (seed 1): its healthy run declared healthy, then TRF 2 on the same gears. The
-    features alone judge TRF 2 healthy against this machine's windows; the tooth trend finds it."""
+    """paper_realistic, one machine (seed 1, never used by the calibration): its healthy run declared healthy, then
+    TRF 2 on the same gears. The features alone judge TRF 2 healthy against this machine's windows; the tooth
+    trend finds it, and the departure's shape names it."""
     sweep = tmp_path / "sweep.yaml"
     sweep.write_text("drivetrains: [paper_realistic]\nfaults: [healthy, root_fracture_2]\nseeds: [1]\n"
                      "settle: 4.0\nduration: 16.0\n")
@@ -151,8 +152,10 @@ def test_a_stage_2_crack_too_small_for_the_features_departs_from_the_machine_s_o
               if r["verdict"] != VerdictKind.NO_DATA.value]
     found = [r for r in judged if r["verdict"] != VerdictKind.HEALTHY.value]
     assert len(found) >= 0.8 * len(judged), [(r["verdict"], r["tooth_departure"]) for r in judged]
-    assert all("a tooth departs from this machine's healthy average" in r["summary"] for r in found
-               if r["verdict"] == VerdictKind.UNDETERMINED.value)
+    assert all("a tooth departs from this machine's healthy average" in r["summary"] for r in found)
+    named = [r for r in found if (r["verdict"], r["fault_type"], r["stage"]) ==
+             (VerdictKind.FAULT.value, "root_fracture", 2) and "by its tooth's departure" in r["summary"]]
+    assert len(named) >= 0.9 * len(found), [(r["verdict"], r["fault_type"], r["stage"]) for r in found]
     without = replay(str(bags["root_fracture_2"]), baseline=dataclasses.replace(learned.baseline, tooth=None))
     assert all(r["verdict"] in (VerdictKind.HEALTHY.value, VerdictKind.NO_DATA.value) for r in without.reports)
     path = tmp_path / "machine.json"

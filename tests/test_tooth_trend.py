@@ -7,10 +7,12 @@ from fault_detector_node.labels import FaultLabel, VerdictKind
 from fault_detector_node.monitor import tooth_verdict
 from fault_detector_node.tooth_trend import (HORIZONS, MARGIN, SIGNATURE_PITCHES, SIGNATURE_POINTS, SPAN, Departure,
                                              ToothBaseline, ToothSignatures, ToothTrend, aligned, departure,
-                                             learn_tooth_baseline, learnable, pinion_average, signature, similarity)
+                                             learn_tooth_baseline, learnable, pinion_average, signature, similarity,
+                                             template_of)
 
 ZP, ZW, PER_PITCH = 21, 57, 48
 POINTS = ZP * PER_PITCH
+FR = 29.6  # [Hz] the shaft frequency the windows are judged at
 
 
 def shaft_pattern(points: int, seed: int) -> np.ndarray:
@@ -92,11 +94,11 @@ def test_a_crack_on_one_tooth_raises_the_trend_over_the_baseline_s_threshold_and
     (horizon, threshold), = baseline.thresholds  # 20 windows learn the shortest horizon only
     assert horizon == HORIZONS[0] and threshold > MARGIN
     healthy = ToothTrend(baseline, ZP)
-    assert not any(healthy.add(a).departs for a in healthy_averages(40, 0.3, pinion, wheel, seed=2))
+    assert not any(healthy.add(a, FR).departs for a in healthy_averages(40, 0.3, pinion, wheel, seed=2))
     cracked = pinion.copy()
     cracked[7 * PER_PITCH:8 * PER_PITCH] *= 0.9  # 10 % less while tooth 7 is in mesh
     trend = ToothTrend(baseline, ZP)
-    found = [trend.add(a) for a in healthy_averages(horizon, 0.3, cracked, wheel, seed=3)]
+    found = [trend.add(a, FR) for a in healthy_averages(horizon, 0.3, cracked, wheel, seed=3)]
     assert trend.windows == horizon and [f.windows for f in found] == list(range(1, horizon + 1))
     assert found[-1].departs and found[-1].departure > found[0].departure  # more windows, less noise
     trend.clear()
@@ -111,11 +113,11 @@ def test_a_crack_under_the_short_horizon_s_healthy_spread_departs_over_the_long_
     baseline = learn_tooth_baseline(healthy_averages(3 * long, 0.6, pinion, wheel, seed=5), ZP)
     assert [h for h, _ in baseline.thresholds] == list(HORIZONS)
     healthy = ToothTrend(baseline, ZP)
-    assert not any(healthy.add(a).departs for a in healthy_averages(2 * long, 0.6, pinion, wheel, seed=6))
+    assert not any(healthy.add(a, FR).departs for a in healthy_averages(2 * long, 0.6, pinion, wheel, seed=6))
     cracked = pinion.copy()
     cracked[7 * PER_PITCH:8 * PER_PITCH] *= 0.95
     trend = ToothTrend(baseline, ZP)
-    found = [trend.add(a) for a in healthy_averages(long, 0.6, cracked, wheel, seed=7)]
+    found = [trend.add(a, FR) for a in healthy_averages(long, 0.6, cracked, wheel, seed=7)]
     assert not any(f.departs for f in found[:short])  # too weak for a few windows
     assert found[-1].departs and found[-1].horizon == long and found[-1].windows == long
 
@@ -138,8 +140,9 @@ def test_a_horizon_s_threshold_is_the_margin_over_its_worst_declared_span_agains
     pinion = mesh(POINTS) + 0.3 * shaft_pattern(POINTS, 8)
     averages = healthy_averages(3 * HORIZONS[0] + 2, 0.4, pinion, 0.2 * shaft_pattern(PER_PITCH * ZW, 9), seed=8)
     baseline = learn_tooth_baseline(averages, ZP)
-    template = np.array(baseline.template)
+    template = template_of(averages)
     deviations = [aligned(a, template) for a in averages]
+    assert np.allclose(baseline.template, np.mean(deviations, axis=0))
     horizon = HORIZONS[0]
     worst = max(departure(np.mean(deviations[i:i + horizon], axis=0)
                           - np.mean(deviations[:i] + deviations[i + horizon:], axis=0), ZP)
@@ -153,11 +156,11 @@ def test_the_trend_reports_the_horizon_that_stands_highest_over_its_threshold():
     departing = template.copy()
     departing[3 * PER_PITCH:4 * PER_PITCH] *= 1.5
     strict_short = ToothTrend(ToothBaseline(tuple(template), ((short, 1e3), (long, 1.0)), 1), ZP)
-    found = [strict_short.add(departing) for _ in range(long)]
+    found = [strict_short.add(departing, FR) for _ in range(long)]
     assert [f.horizon for f in found] == [short] * (long - 1) + [long]  # the long one is read once it is full
     assert found[-1].departs and found[-1].departure == pytest.approx(found[-2].departure)
     strict_long = ToothTrend(ToothBaseline(tuple(template), ((short, 1.0), (long, 1e3)), 1), ZP)
-    assert {strict_long.add(departing).horizon for _ in range(long)} == {short}
+    assert {strict_long.add(departing, FR).horizon for _ in range(long)} == {short}
 
 
 def tooth_departure(points: int, teeth: int, tooth: int, frequency: float, decay: float) -> np.ndarray:
@@ -193,6 +196,23 @@ def test_tooth_signatures_name_the_most_alike_template_and_the_nearest_other_typ
     assert ToothSignatures.from_dict(known.to_dict()) == known
 
 
+def test_the_most_alike_templates_vote_so_that_one_odd_template_does_not_name_the_fault():
+    # three machines' root fractures ring a little apart; one machine's flank fracture rings like the departure
+    known = ToothSignatures(
+        tuple(FaultLabel.parse(label) for label in ("root_fracture_2", "root_fracture_3", "root_fracture_2",
+                                                    "flank_fracture_2", "flank_fracture_3", "flank_fracture_3")),
+        tuple(tuple(signature(tooth_departure(POINTS, ZP, 3, f, 0.8), ZP)) for f in (2.2, 2.35, 2.45, 2.3, 3.6, 3.7)),
+        0.5, votes=3)
+    departing = signature(tooth_departure(POINTS, ZP, 9, 2.3, 0.8), ZP)
+    nearest = ToothSignatures(known.labels, known.templates, 0.5, votes=1)
+    assert nearest.match(departing).label == FaultLabel("flank_fracture", 2)
+    found = known.match(departing)
+    assert found.label.fault_type == "root_fracture" and found.other_type == "flank_fracture"
+    assert found.label.stage in (2, 3) and found.similarity < found.other_similarity
+    with pytest.raises(ValueError, match="votes are 1 to the 6 templates"):
+        ToothSignatures(known.labels, known.templates, 0.5, votes=7)
+
+
 @pytest.mark.parametrize("change, reason", [
     (lambda d: d.pop("threshold"), "incomplete"), (lambda d: d.update(threshold=1.5), "threshold is in"),
     (lambda d: d.update(labels=["root_fracture_2", "root_fracture_3"]), "labelled finite templates"),
@@ -225,3 +245,61 @@ def test_a_departing_tooth_is_named_by_its_shape_only_where_it_is_as_alike_as_th
     assert tooth_verdict(typed, found(1.4), known, ZP) == typed
     assert tooth_verdict(healthy, found(2.3, departs=False), known, ZP) == healthy
     assert tooth_verdict(healthy, found(2.3), None, ZP).verdict is VerdictKind.UNDETERMINED
+
+
+def swept_averages(speeds: np.ndarray, noise: float, seed: int, cracked: bool = False) -> list[np.ndarray]:
+    """Pinion averages of windows at ``speeds`` [Hz] of a machine whose ringing after each tooth's entry lasts
+    longer in angle the faster it turns (a resonance in time), each tooth's as strong as its pitch error makes it,
+    as a supply sweep shows it."""
+    rng = np.random.default_rng(seed)
+    base = mesh(POINTS) + 0.3 * shaft_pattern(POINTS, 10)
+    wheel = 0.2 * shaft_pattern(PER_PITCH * ZW, 11)
+    errors = np.random.default_rng(17).uniform(0.0, 0.8, ZP)
+    averages = []
+    for fr in speeds:
+        pinion = base + sum(errors[t] * tooth_departure(POINTS, ZP, t, 2.0 * FR / fr, 0.6) for t in range(ZP))
+        if cracked:
+            pinion = pinion + 0.25 * tooth_departure(POINTS, ZP, 7, 3.1, 0.8)
+        averages.append(pinion_average(window(29, pinion, wheel, noise, int(rng.integers(POINTS)), rng), POINTS,
+                                       ZP, ZW))
+    return averages
+
+
+def test_declared_over_a_speed_sweep_the_healthy_average_follows_the_speed():
+    rng = np.random.default_rng(12)
+    declared = FR * (1 + 0.09 * np.sin(np.arange(60) / 4))  # +-9 %, a 60-50-60 Hz supply sweep
+    averages = swept_averages(declared, 0.3, seed=13)
+    baseline = learn_tooth_baseline(averages, ZP, list(declared))
+    assert len(baseline.speed_terms) == 2 and baseline.reference_speed == pytest.approx(np.mean(declared))
+    assert ToothBaseline.from_dict(baseline.to_dict()) == baseline
+    later = FR * (1 + rng.uniform(-0.09, 0.09, 30))
+    healthy = ToothTrend(baseline, ZP)
+    assert not any(healthy.add(a, fr).departs for a, fr in zip(swept_averages(later, 0.3, seed=14), later))
+    trend = ToothTrend(baseline, ZP)
+    found = [trend.add(a, fr) for a, fr in zip(swept_averages(later, 0.3, seed=15, cracked=True), later)]
+    assert all(f.departs for f in found[HORIZONS[0]:])
+    # one average for every speed: the sweep's own change hides the crack under a threshold it has to allow for
+    flat = learn_tooth_baseline(averages, ZP)
+    assert flat.speed_terms == () and flat.thresholds[0][1] > 1.5 * baseline.thresholds[0][1]
+    trend = ToothTrend(flat, ZP)
+    assert not all(trend.add(a, fr).departs for a, fr in zip(swept_averages(later, 0.3, seed=15, cracked=True),
+                                                               later))
+
+
+def test_declared_at_a_steady_speed_the_healthy_average_is_one():
+    steady = FR * (1 + 0.01 * np.sin(np.arange(20)))  # slip under a fluctuating load: 1 %
+    baseline = learn_tooth_baseline(swept_averages(steady, 0.3, seed=16), ZP, list(steady))
+    assert baseline.speed_terms == () and baseline.reference_speed == 0.0
+    assert np.array_equal(ToothTrend(baseline, ZP).template_at(2 * FR), np.array(baseline.template))
+
+
+def test_damaged_speed_terms_are_refused():
+    baseline = ToothBaseline((1.0, 2.0, 3.0), ((5, 2.5),), 120, ((0.1, 0.2, 0.3),), 29.6)
+    for damaged in (dict(baseline.to_dict(), speed_terms=[[0.1, 0.2]]),
+                    dict(baseline.to_dict(), reference_speed=0.0),
+                    dict(baseline.to_dict(), speed_terms=[[0.1, float("nan"), 0.3]])):
+        with pytest.raises(ValueError, match="speed terms"):
+            ToothBaseline.from_dict(damaged)
+    old = baseline.to_dict()
+    del old["speed_terms"], old["reference_speed"]
+    assert ToothBaseline.from_dict(old).speed_terms == ()  # saved before the speed terms: one average

@@ -115,7 +115,7 @@ def write_report(results: dict, operating: dict, path: Path, seconds: float) -> 
              " trend (a pinion pitch's departure from its healthy synchronous average, the wheel's taken out, over "
              "the last judged windows; `fault_detector_node/tooth_trend.py`). A departing tooth is named by its "
              "departure's shape where that is as alike one of the tooth signatures as the calibration's machines are"
-             " to each other (`make calibrate`'s `drivetrain_lab.tooth_calibration`: paper_realistic seeds 11 and 12 "
+             " to each other (`make calibrate`'s `drivetrain_lab.tooth_calibration`: paper_realistic seeds 11-14 "
              "at the rated supply, never judged here); otherwise its features type it, or it is 'fault, type "
              "undetermined'. Rates are of the judged windows (no verdict during the start's ramp or outside the "
              "speeds the model or the baseline covers).", ""]

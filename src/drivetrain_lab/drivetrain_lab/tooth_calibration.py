@@ -2,13 +2,16 @@
 its machine's healthy average (``fault_detector_node.tooth_trend.ToothSignatures``).
 
 The recordings are fleet bags (sweeps/tooth_signatures_healthy.yaml, sweeps/tooth_signatures_faults.yaml): the
-paper_realistic machine at its rated supply with imperfection seeds that the held-out evaluation
-(``machine_evaluation``, seeds 1 and 2) never uses. Per machine: its healthy bag's first ``DECLARED`` windows
-declared healthy; each fault bag judged against that baseline through the replay path; the fault's template is the
-signature of the recording's mean departure from its HORIZONS[0]-th judged window on. The similarity threshold is
-set by the machines against each other: every departing window of a stage >= 2 recording matched against the
-templates of the other machines alone; the threshold is the ``THRESHOLD_PERCENTILE``-th percentile of those that
-named the right type, so that shapes as alike as one machine's are to another's are named.
+paper_realistic machine with imperfection seeds that the held-out evaluation (``machine_evaluation``, seeds 1 and
+2) never uses, each at three steady supplies over 50-60 Hz (a departure rings the structure's resonances, which
+last longer in angle the faster the shaft turns, so its shape changes with speed). Per machine and supply: its
+healthy bag's first ``DECLARED`` windows declared healthy; each fault bag judged against that baseline through
+the replay path; the fault's template is the signature of the recording's mean departure from its
+HORIZONS[0]-th judged window on; as many templates vote as there are machines. The similarity threshold is set
+by the machines against each other: every departing window of a stage >= 2 recording matched against the
+templates of the other machines alone (at every supply, one vote fewer); the threshold is the
+``THRESHOLD_PERCENTILE``-th percentile of those that named the right type, so that shapes as alike as one
+machine's are to another's are named.
 
 Writes the signatures into the packaged model (its ``tooth_signatures``; the source file, as ``calibration``
 does). Usage: python -m drivetrain_lab.tooth_calibration [--workers N | --scheduler tcp://HOST:8786]
@@ -67,10 +70,12 @@ def calibrate(machines: dict) -> tuple[ToothSignatures, dict]:
             labels.append(label)
             templates.append(tuple(signature(np.mean(deviations[HORIZONS[0]:], axis=0), teeth)))
             owners.append(key[:2])
+    count = len(set(owners))
     right, wrong = [], 0
     for key, (teeth, faults) in machines.items():
         others = [i for i, owner in enumerate(owners) if owner != key[:2]]
-        held_out = ToothSignatures(tuple(labels[i] for i in others), tuple(templates[i] for i in others), 1.0)
+        held_out = ToothSignatures(tuple(labels[i] for i in others), tuple(templates[i] for i in others), 1.0,
+                                   count - 1)
         for label, deviations in faults.items():
             if label.stage < 2:
                 continue
@@ -81,7 +86,7 @@ def calibrate(machines: dict) -> tuple[ToothSignatures, dict]:
                 else:
                     wrong += 1
     threshold = float(np.percentile(right, THRESHOLD_PERCENTILE))
-    return ToothSignatures(tuple(labels), tuple(templates), threshold), \
+    return ToothSignatures(tuple(labels), tuple(templates), threshold, count), \
         {"machines": sorted({f"{key[0]} seed {key[1]}" for key in machines}),
          "operating_points": sorted({key[2] for key in machines}), "held_out_windows": len(right) + wrong,
          "held_out_type_right": len(right) / (len(right) + wrong)}

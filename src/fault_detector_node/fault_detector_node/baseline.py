@@ -124,13 +124,13 @@ def learn_machine_baseline(windows: list[np.ndarray], features: list[WindowFeatu
     phase = learn_baseline(windows, sample_rate, shaft_frequencies, settings)
     if classifier is None:
         return MachineBaseline(phase)
-    tooth = learn_tooth_baseline(list(pinion_averages), settings.pinion_teeth) \
+    speeds = [f.shaft_frequency for f in features]
+    tooth = learn_tooth_baseline(list(pinion_averages), settings.pinion_teeth, speeds) \
         if learnable(len(pinion_averages)) else None
     z = np.array([classifier.standardise(feature_vector(f)) for f in features])
     own = np.cov(z[:, :DETECTION_FEATURES], rowvar=False) if len(z) > 1 else np.zeros((DETECTION_FEATURES,) * 2)
     n = len(z)
     prior = np.linalg.inv(classifier.healthy_inverse)
     covariance = ((n - 1) * own + PRIOR_WINDOWS * prior) / (n - 1 + PRIOR_WINDOWS)
-    speeds = [f.shaft_frequency for f in features]
     return MachineBaseline(phase, FeatureBaseline(FEATURE_NAMES, tuple(z.mean(axis=0)),
                                                   tuple(map(tuple, covariance)), (min(speeds), max(speeds))), tooth)

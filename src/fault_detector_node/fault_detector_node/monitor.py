@@ -454,7 +454,7 @@ class WindowMonitor:
             if why:
                 self.tooth_trend.clear()  # the trend averages consecutive judged windows
             else:
-                tooth = self.tooth_trend.add(average())
+                tooth = self.tooth_trend.add(average(), features.shaft_frequency)
                 verdict = tooth_verdict(verdict, tooth, self.classifier.tooth_signatures, self.settings.pinion_teeth)
         looks_healthy = verdict is None or verdict.verdict is VerdictKind.HEALTHY
         if self.baseline is None and not why and looks_healthy and len(self._learning) < self.baseline_windows:

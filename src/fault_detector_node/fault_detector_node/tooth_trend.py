@@ -26,6 +26,7 @@ from __future__ import annotations
 import math
 from collections import deque
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
@@ -43,6 +44,10 @@ MARGIN = 1.3  # the threshold over the largest departure of the declared windows
 # next pitches), resampled to the same points per pitch on any machine
 SIGNATURE_PITCHES = SPAN + 6
 SIGNATURE_POINTS = 48  # per pitch
+# Declared windows whose shaft speeds span more than SPEED_SPAN of their mean learn how the healthy average changes
+# with speed, as a polynomial of SPEED_DEGREE in the relative speed
+SPEED_SPAN = 0.05
+SPEED_DEGREE = 2
 
 
 def pinion_average(angle_samples: np.ndarray, points: int, pinion_teeth: int, wheel_teeth: int) -> np.ndarray:
@@ -123,10 +128,29 @@ def signature(deviation: np.ndarray, pinion_teeth: int) -> np.ndarray:
 
 
 def similarity(a: np.ndarray, b: np.ndarray) -> float:
-    """The largest cross-correlation of two signatures over every shift (the departing span is found to a pitch,
-    and a window's average is aligned to the baseline's, not to the teeth): 1 for the same shape."""
-    size = 2 * a.shape[0]
-    return float(np.max(np.fft.irfft(np.fft.rfft(a, size) * np.conj(np.fft.rfft(b, size)), size)))
+    """The largest cross-correlation of two signatures over shifts up to half their length (the departing span is
+    found to a pitch, and a window's average is aligned to the baseline's, not to the teeth): 1 for the same
+    shape."""
+    return float(similarities(a, correlation_spectra(b[np.newaxis]))[0])
+
+
+def correlation_size(length: int) -> int:
+    """The circular correlation's length for signatures of ``length``: padded by half of it, the correlation is
+    the linear one for shifts up to half a signature (4 pitches), far more than the departing span's place is
+    uncertain by, at three quarters of the cost of padding to every shift."""
+    return length + length // 2
+
+
+def correlation_spectra(shapes: np.ndarray) -> np.ndarray:
+    """The conjugate spectra of signatures (rows), zero-padded (``correlation_size``): what ``similarities``
+    correlates a signature with."""
+    return np.conj(np.fft.rfft(shapes, correlation_size(shapes.shape[-1]), axis=-1))
+
+
+def similarities(shape: np.ndarray, spectra: np.ndarray) -> np.ndarray:
+    """``similarity`` of ``shape`` to each signature whose ``correlation_spectra`` are the rows of ``spectra``."""
+    size = correlation_size(shape.shape[0])
+    return np.max(np.fft.irfft(np.fft.rfft(shape, size) * spectra, size, axis=-1), axis=-1)
 
 
 def template_of(averages: list[np.ndarray]) -> np.ndarray:
@@ -140,33 +164,49 @@ def template_of(averages: list[np.ndarray]) -> np.ndarray:
 @dataclass(frozen=True)
 class ToothBaseline:
     """This machine's healthy pinion average and, for each trend horizon it was learned for, the departure above
-    which a tooth is taken to depart from it."""
+    which a tooth is taken to depart from it. Declared at speeds that differ (a supply sweep), the average changes
+    with speed (the structure's resonances ring over more of a turn at a higher speed): it is then the average at
+    ``reference_speed`` and its change with the relative speed x = f_r / reference - 1, one term per power of x
+    (``speed_terms``, from x^1 up)."""
 
     template: tuple[float, ...]
     thresholds: tuple[tuple[int, float], ...]  # (horizon [windows], threshold [-]), shortest first
     windows: int
+    speed_terms: tuple[tuple[float, ...], ...] = ()
+    reference_speed: float = 0.0  # [Hz] the mean shaft frequency of the declared windows; 0 without speed terms
+
+    def terms(self) -> np.ndarray:
+        """The average and its speed terms as rows, from the power 0 up."""
+        return np.array((self.template,) + self.speed_terms)
 
     def to_dict(self) -> dict:
         return {"template": list(self.template), "thresholds": [list(t) for t in self.thresholds],
-                "windows": self.windows}
+                "windows": self.windows, "speed_terms": [list(t) for t in self.speed_terms],
+                "reference_speed": self.reference_speed}
 
     @classmethod
     def from_dict(cls, data: dict, points: int | None = None) -> "ToothBaseline":
-        """ValueError names what is wrong."""
+        """ValueError names what is wrong. A baseline saved without speed terms holds at any speed alike."""
         try:
             template = tuple(float(v) for v in data["template"])
             thresholds = tuple((int(h), float(t)) for h, t in data["thresholds"])
             windows = int(data["windows"])
+            speed_terms = tuple(tuple(float(v) for v in term) for term in data.get("speed_terms", ()))
+            reference = float(data.get("reference_speed", 0.0))
         except (KeyError, TypeError, ValueError) as error:
             raise ValueError(f"the baseline's tooth average is incomplete or malformed ({type(error).__name__}: "
                              f"{error})") from None
         if not np.all(np.isfinite(template)) or not thresholds or not all(h >= 1 and t > 0 for h, t in thresholds):
             raise ValueError("the baseline's tooth average holds non-finite values, or no horizon with a positive "
                              "threshold")
+        if speed_terms and not (all(len(term) == len(template) for term in speed_terms) and
+                                np.all(np.isfinite(speed_terms)) and reference > 0):
+            raise ValueError("the baseline's tooth average's speed terms are not finite terms of its length at a "
+                             "positive reference speed")
         if points is not None and len(template) != points:
             raise ValueError(f"the baseline's tooth average has {len(template)} points a turn, this detector takes "
                              f"{points}: learn it again")
-        return cls(template, thresholds, windows)
+        return cls(template, thresholds, windows, speed_terms, reference)
 
 
 def learnable(declared: int) -> tuple[int, ...]:
@@ -175,27 +215,41 @@ def learnable(declared: int) -> tuple[int, ...]:
     return tuple(h for h in HORIZONS if declared >= (OTHERS_PER_JUDGED + 1) * h)
 
 
-def learn_tooth_baseline(averages: list[np.ndarray], pinion_teeth: int) -> ToothBaseline:
-    """The baseline of the declared windows' pinion averages (in order). The threshold of each horizon it can
-    learn (``learnable``): MARGIN over the largest departure of any that many consecutive declared windows from
-    the average of all the others, which is what a later healthy window is judged by (an average that held the
-    windows judged would flatter them)."""
+def speed_powers(relative_speeds, degree: int) -> np.ndarray:
+    """The rows (1, x, ..., x^degree) of each relative speed x."""
+    return np.vander(np.atleast_1d(np.asarray(relative_speeds, dtype=float)), degree + 1, increasing=True)
+
+
+def learn_tooth_baseline(averages: list[np.ndarray], pinion_teeth: int,
+                         shaft_frequencies: list[float] | None = None) -> ToothBaseline:
+    """The baseline of the declared windows' pinion averages (in order), at the windows' ``shaft_frequencies``
+    [Hz]: with its change with speed (``SPEED_DEGREE``) where they span more than ``SPEED_SPAN`` of their mean.
+    The threshold of each horizon it can learn (``learnable``): MARGIN over the largest departure of any that
+    many consecutive declared windows from the average of all the others (at each window's speed), which is
+    what a later healthy window is judged by (an average that held the windows judged would flatter them)."""
     horizons = learnable(len(averages))
     if not horizons:
         raise ValueError(f"the tooth average needs at least {(OTHERS_PER_JUDGED + 1) * HORIZONS[0]} declared "
                          f"windows, got {len(averages)}")
     template = template_of(averages)
     onto_template = np.array([aligned(a, template) for a in averages])
-    total = onto_template.sum(axis=0)
+    speeds = np.asarray(shaft_frequencies if shaft_frequencies is not None else [], dtype=float)
+    varied = speeds.shape[0] == len(averages) and np.all(speeds > 0) and \
+        np.ptp(speeds) > SPEED_SPAN * float(np.mean(speeds))
+    reference = float(np.mean(speeds)) if varied else 0.0
+    powers = speed_powers(speeds / reference - 1 if varied else np.zeros(len(averages)), SPEED_DEGREE if varied else 0)
+    gram, moments = powers.T @ powers, powers.T @ onto_template
     thresholds = []
     for horizon in horizons:
         worst = 0.0
         for first in range(len(averages) - horizon + 1):
-            judged = onto_template[first:first + horizon]
-            others = (total - judged.sum(axis=0)) / (len(averages) - horizon)
-            worst = max(worst, departure(judged.mean(axis=0) - others, pinion_teeth))
+            judged, at = onto_template[first:first + horizon], powers[first:first + horizon]
+            others = np.linalg.solve(gram - at.T @ at, moments - at.T @ judged)  # the fit without the judged span
+            worst = max(worst, departure((judged - at @ others).mean(axis=0), pinion_teeth))
         thresholds.append((horizon, MARGIN * worst))
-    return ToothBaseline(tuple(map(float, template)), tuple(thresholds), len(averages))
+    terms = np.linalg.solve(gram, moments)
+    return ToothBaseline(tuple(map(float, terms[0])), tuple(thresholds), len(averages),
+                         tuple(tuple(map(float, term)) for term in terms[1:]), reference)
 
 
 @dataclass(frozen=True)
@@ -218,18 +272,27 @@ class ToothTrend:
 
     def __init__(self, baseline: ToothBaseline, pinion_teeth: int):
         self.baseline, self.pinion_teeth = baseline, pinion_teeth
-        self._template = np.array(baseline.template)
+        self._terms = baseline.terms()
         self._deviations: deque = deque(maxlen=max(h for h, _ in baseline.thresholds))
 
     def clear(self) -> None:
         """Start the averages again (the stream broke, or a window could not be judged)."""
         self._deviations.clear()
 
-    def add(self, average: np.ndarray) -> Departure:
-        """Take one judged window's pinion average; returns the strongest departure. The shortest horizon is read
-        from the first window on; a longer one once it holds its windows (a shorter average of a long horizon
-        would be judged by a threshold set for less noise in the template's differences)."""
-        self._deviations.append(aligned(average, self._template) - self._template)
+    def template_at(self, shaft_frequency: float) -> np.ndarray:
+        """The machine's healthy pinion average at ``shaft_frequency`` [Hz]."""
+        if self._terms.shape[0] == 1:
+            return self._terms[0]
+        x = shaft_frequency / self.baseline.reference_speed - 1
+        return (speed_powers(x, self._terms.shape[0] - 1) @ self._terms)[0]
+
+    def add(self, average: np.ndarray, shaft_frequency: float) -> Departure:
+        """Take one judged window's pinion average and shaft frequency [Hz]; returns the strongest departure. The
+        shortest horizon is read from the first window on; a longer one once it holds its windows (a shorter
+        average of a long horizon would be judged by a threshold set for less noise in the template's
+        differences)."""
+        template = self.template_at(shaft_frequency)
+        self._deviations.append(aligned(average, template) - template)
         recent = np.array(self._deviations)
         found = []
         for i, (horizon, threshold) in enumerate(self.baseline.thresholds):
@@ -259,14 +322,17 @@ class SignatureMatch:
 @dataclass(frozen=True)
 class ToothSignatures:
     """Departure signatures of known faults (``signature``), each labelled, from the calibration's recordings:
-    several per label, one per calibration machine, since a machine's own errors change a departure's shape as
-    much as a neighbouring stage does. A departure is named by its most alike template when it is at least
-    ``threshold`` alike; less alike, it is a shape the calibration has not seen (another machine's, another
-    speed's)."""
+    several per label, one per calibration machine and supply, since a machine's own errors change a departure's
+    shape as much as a neighbouring stage does. The ``votes`` templates most alike a departure (as many as the
+    calibration had machines: one of each at the departure's speed) vote for their fault type with their
+    similarity; the type with the most is named, with the stage of its most alike template, where that template
+    is at least ``threshold`` alike. Less alike, it is a shape the calibration has not seen (another machine's,
+    another speed's)."""
 
     labels: tuple[FaultLabel, ...]
     templates: tuple[tuple[float, ...], ...]
     threshold: float
+    votes: int = 1
 
     def __post_init__(self):
         if not self.labels or len(self.labels) != len(self.templates) or \
@@ -278,25 +344,41 @@ class ToothSignatures:
             raise ValueError("tooth signatures need templates of at least two fault types")
         if not 0 < self.threshold <= 1:
             raise ValueError(f"the tooth signatures' similarity threshold is in (0, 1], got {self.threshold}")
+        if not 1 <= self.votes <= len(self.labels):
+            raise ValueError(f"the tooth signatures' votes are 1 to the {len(self.labels)} templates, got "
+                             f"{self.votes}")
 
     def to_dict(self) -> dict:
         return {"labels": [str(label) for label in self.labels], "templates": [list(t) for t in self.templates],
-                "threshold": self.threshold}
+                "threshold": self.threshold, "votes": self.votes}
 
     @classmethod
     def from_dict(cls, data: dict) -> "ToothSignatures":
-        """ValueError names what is wrong."""
+        """ValueError names what is wrong. Signatures saved without their votes take one (the most alike names)."""
         try:
             return cls(tuple(FaultLabel.parse(label) for label in data["labels"]),
-                       tuple(tuple(float(v) for v in t) for t in data["templates"]), float(data["threshold"]))
+                       tuple(tuple(float(v) for v in t) for t in data["templates"]), float(data["threshold"]),
+                       int(data.get("votes", 1)))
         except (KeyError, TypeError, AttributeError, ValueError) as error:
             raise ValueError(f"the tooth signatures are incomplete or malformed ({type(error).__name__}: "
                              f"{error})") from None
 
+    @cached_property
+    def _spectra(self) -> np.ndarray:
+        return correlation_spectra(np.array(self.templates))
+
+    @cached_property
+    def _types(self) -> np.ndarray:
+        return np.array([label.fault_type for label in self.labels])
+
     def match(self, shape: np.ndarray) -> SignatureMatch:
-        alike = [similarity(shape, np.asarray(t)) for t in self.templates]
-        best = int(np.argmax(alike))
-        fault_type = self.labels[best].fault_type
-        other_similarity, other = max((s, label.fault_type) for s, label in zip(alike, self.labels)
-                                      if label.fault_type != fault_type)
-        return SignatureMatch(self.labels[best], alike[best], other, other_similarity)
+        alike = similarities(shape, self._spectra)
+        voters = np.argsort(alike)[-self.votes:]
+        tally: dict[str, float] = {}
+        for i in voters:
+            tally[self._types[i]] = tally.get(self._types[i], 0.0) + alike[i]
+        fault_type = max(tally, key=tally.get)
+        own, others = np.flatnonzero(self._types == fault_type), np.flatnonzero(self._types != fault_type)
+        best, other = int(own[np.argmax(alike[own])]), int(others[np.argmax(alike[others])])
+        other_type, other_similarity = self.labels[other].fault_type, alike[other]
+        return SignatureMatch(self.labels[best], float(alike[best]), other_type, float(other_similarity))
