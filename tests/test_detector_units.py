@@ -229,13 +229,19 @@ def test_a_changing_speed_is_judged_in_orders_and_left_unjudged_without_a_speed_
     assert all(e.unjudged for e in blind)
 
 
+def noise_classifier() -> FaultClassifier:
+    """A classifier fitted on random features: every path of the monitor runs through it, its verdicts mean
+    nothing."""
+    return FaultClassifier(fit(np.random.default_rng(3).normal(size=(40, len(FEATURE_NAMES))),
+                               [FaultLabel()] * 20 + [FaultLabel("root_fracture", 4)] * 20))
+
+
 def test_a_flat_or_an_implausibly_large_channel_gets_no_verdict_that_names_it_while_the_shaft_turns():
     """A dead, disconnected or saturated accelerometer (every sample alike, or spanning less than FLAT_SPAN) while
     the shaft turns: its lines are all 0, every level a 0 / 0 (the detector stopped on a division by zero there);
     a machine at rest is named by its speed."""
     from fault_detector_node.analysis import FLAT_SPAN
-    classifier = FaultClassifier(fit(np.random.default_rng(3).normal(size=(40, len(FEATURE_NAMES))),
-                                     [FaultLabel()] * 20 + [FaultLabel("root_fracture", 4)] * 20))
+    classifier = noise_classifier()
     for flat in (np.zeros(60000), np.full(60000, 3.0), 0.3 * FLAT_SPAN * mesh_signal(3.0)):
         events = feed(WindowMonitor(1.0, 0.5, CHANNEL, AnalysisSettings(), classifier), flat, speed_history(3.0))
         assert len(events) == 5 and all(e.report[1].verdict is VerdictKind.NO_DATA for e in events)
@@ -781,8 +787,7 @@ def test_every_window_of_any_finite_stream_gets_a_report_and_nothing_stops_the_m
     supply = np.sin(2 * math.pi * 60.0 * t)
     currents = {"supply": np.column_stack([supply] * 3), "zero": np.zeros((n, 3)), "huge": 1e200 * np.column_stack(
         [supply] * 3), "slow": np.column_stack([np.sin(2 * math.pi * 1.5 * t)] * 3), "none": None}
-    classifier = FaultClassifier(fit(np.random.default_rng(3).normal(size=(40, len(FEATURE_NAMES))),
-                                     [FaultLabel()] * 20 + [FaultLabel("root_fracture", 4)] * 20))
+    classifier = noise_classifier()
     for (a, signal), (s, speed), (c, current) in itertools.product(accelerations.items(), speeds.items(),
                                                                    currents.items()):
         monitor = WindowMonitor(1.0, 0.5, CHANNEL, AnalysisSettings(), classifier)

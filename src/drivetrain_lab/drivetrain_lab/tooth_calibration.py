@@ -62,7 +62,8 @@ def machine_departures(out: Path, rows: dict) -> dict:
 def calibrate(machines: dict) -> tuple[ToothSignatures, dict]:
     """The signatures of ``machine_departures``, and what the machines-against-each-other matching gave: a machine
     is a drivetrain and a seed, at any of its operating points."""
-    if len({key[:2] for key in machines}) < 2:
+    count = len({key[:2] for key in machines})
+    if count < 2:
         raise ValueError("the tooth signatures' threshold is set by two machines at least, each against the others")
     labels, templates, owners = [], [], []
     for key, (teeth, faults) in machines.items():
@@ -70,7 +71,6 @@ def calibrate(machines: dict) -> tuple[ToothSignatures, dict]:
             labels.append(label)
             templates.append(tuple(signature(np.mean(deviations[HORIZONS[0]:], axis=0), teeth)))
             owners.append(key[:2])
-    count = len(set(owners))
     right, wrong = [], 0
     for key, (teeth, faults) in machines.items():
         others = [i for i, owner in enumerate(owners) if owner != key[:2]]
