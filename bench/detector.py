@@ -1,11 +1,12 @@
 """Time to analyse and classify one 1 s window of 20 kHz, two channels (pinion y and gear y).
 
-Prints window_ms: the median over 30 windows of a TRF stage 3 signal, after a warm-up, with a baseline, each
-window order-tracked first from the 1 kHz speed stream (as the detector takes every window the stream covers),
-the tooth trend against a machine baseline (the pinion average with the wheel's part taken out, aligned and
-compared over both horizons; the baseline's template here is a window's own average, which costs the same as a
-healthy one, and with thresholds every window departs over, so that every window's departure is matched against
-the packaged tooth signatures), and the motor current's sidebands over the same span (phase a, 20 kHz).
+Prints window_ms: the median over 30 windows of a TRF stage 3 signal, after a warm-up, of the detector's own
+path (``monitor.WindowMonitor``, one per channel, as the live node and the replay run it), fed 0.5 s blocks of
+the accelerometer, the 1 kHz speed and the 20 kHz stator current streams: each window order-tracked from the
+speed stream, analysed and classified, its pinion turns searched for a tooth change, the tooth trend against a
+machine baseline (the baseline's template is a window's own average, which costs the same as a healthy one, with
+thresholds every window departs over, so that every window's departure is matched against the packaged tooth
+signatures), and the motor current's sidebands over the same span (on the first channel's monitor).
 """
 import statistics
 import time
@@ -14,52 +15,62 @@ import numpy as np
 
 from drivetrain_model.cosimulation import Cosimulation
 from drivetrain_model.faults import Fault
+from drivetrain_ros import topics
+from drivetrain_ros.waveform import Waveform
 from fault_detector_node.analysis import AnalysisSettings, analyse_window, learn_baseline
+from fault_detector_node.baseline import MachineBaseline
 from fault_detector_node.classifier import FaultClassifier
-from fault_detector_node.current_signature import current_signature
-from fault_detector_node.monitor import tooth_verdict
-from fault_detector_node.order_tracking import order_tracked
-from fault_detector_node.tooth_trend import HORIZONS, ToothBaseline, ToothTrend, pinion_average
+from fault_detector_node.monitor import SpeedHistory, WindowMonitor, current_history
+from fault_detector_node.tooth_trend import HORIZONS, ToothBaseline, pinion_average
+
+BLOCK = 0.5  # [s] of each stream per block fed
+WINDOWS = 33  # the first 3 warm up
+
+
+def block(samples: np.ndarray, rate: float, first: int, names: tuple[str, ...]) -> Waveform:
+    return Waveform(samples, rate, first, names, ("",) * len(names), 0, run_id=1)
 
 
 def main():
     sim = Cosimulation(fault=Fault("root_fracture", 3))
-    rate = int(sim.gears.sensor.output_rate)
-    sim.advance(sim.blocks_of(3.5))  # steady
-    out = sim.advance(sim.blocks_of(2.0))
-    accel = out.samples[:, [1, 3]]  # pinion y, gear y
-    current = out.currents[:, 0]
+    rate = sim.gears.sensor.output_rate
     current_rate = sim.motor.probes.parameters.output_rate
-    fr = float(out.fine.pinion_speed.mean() / (2 * np.pi))
     every = int(round(sim.config.integration_rate / 1000.0))
-    speed = out.fine.pinion_speed[::every]  # the motor/speed stream's 1 kHz
-    speed_t = np.arange(speed.shape[0]) / 1000.0
-    classifier = FaultClassifier.load()
-    baselines = [learn_baseline([accel[:rate, c]], rate, [fr]) for c in range(2)]
-    settings = AnalysisSettings()
-    trends = []
-    for c in range(2):
-        _, signals = analyse_window(accel[:rate, c], rate, fr)
+    sim.advance(sim.blocks_of(3.5))  # steady
+    out = sim.advance(sim.blocks_of(BLOCK * (WINDOWS + 1)))
+    accel, currents, speed = out.samples, out.currents, out.fine.pinion_speed[::every]
+    n, fr = int(rate), float(out.fine.pinion_speed.mean() / (2 * np.pi))
+    classifier, settings = FaultClassifier.load(), AnalysisSettings()
+    monitors = []
+    for channel in (1, 3):  # pinion y, gear y
+        monitor = WindowMonitor(1.0, 0.5, topics.ACCELERATION_CHANNELS[channel], settings, classifier)
+        _, signals = analyse_window(accel[:n, channel], rate, fr)
         template = pinion_average(signals["angle"], settings.tsa_points, settings.pinion_teeth, settings.wheel_teeth)
-        trend = ToothTrend(ToothBaseline(tuple(template), tuple((h, 1.0) for h in HORIZONS), 1), settings.pinion_teeth)
+        tooth = ToothBaseline(tuple(template), tuple((h, 1.0) for h in HORIZONS), 1)
+        monitor.use_baseline(MachineBaseline(learn_baseline([accel[:n, channel]], rate, [fr]), tooth=tooth))
         for _ in range(HORIZONS[-1]):  # every horizon read
-            trend.add(template, fr)
-        trends.append(trend)
+            monitor.tooth_trend.add(template, fr)
+        monitors.append(monitor)
+    speed_history, current = SpeedHistory(), current_history(1.0)
+    step, speed_step, current_step = int(BLOCK * rate), int(BLOCK * 1000), int(BLOCK * current_rate)
     times = []
-    for i in range(33):
-        start = (i % 3) * rate // 2
+    for i in range(WINDOWS + 1):
+        speed_history.add(block(speed[i * speed_step:(i + 1) * speed_step, None], 1000.0, i * speed_step,
+                                topics.SPEED_CHANNELS))
+        current.add(block(currents[i * current_step:(i + 1) * current_step], current_rate, i * current_step,
+                          topics.CURRENT_CHANNELS))
+        accel_block = block(accel[i * step:(i + 1) * step], rate, i * step, topics.ACCELERATION_CHANNELS)
         t0 = time.perf_counter()
-        for c in range(2):
-            window, mean = order_tracked(accel[start:start + rate, c], rate, start / rate, speed_t, speed)
-            features, signals = analyse_window(window, rate, mean, baseline=baselines[c])
-            verdict = classifier.classify(features)
-            found = trends[c].add(pinion_average(signals["angle"], settings.tsa_points, settings.pinion_teeth,
-                                                 settings.wheel_teeth), mean)
-            tooth_verdict(verdict, found, classifier.tooth_signatures, settings.pinion_teeth)
-        first = int(start / rate * current_rate)
-        current_signature(current[first:first + int(current_rate)], current_rate, mean)
-        if i >= 3:
-            times.append(time.perf_counter() - t0)
+        events = [e for k, m in enumerate(monitors) for e in m.add(accel_block, speed_history, current if k == 0
+                                                                    else None)]
+        elapsed = time.perf_counter() - t0
+        reports = [e for e in events if e.report is not None]
+        if reports and any(e.unjudged for e in reports):
+            raise SystemExit(f"bench window not judged: {[e.unjudged for e in reports]}")
+        if i >= 3 and reports:
+            times.append(elapsed)
+    if len(times) < WINDOWS - 3:
+        raise SystemExit(f"only {len(times)} windows analysed")
     print(f"window_ms: {statistics.median(times) * 1e3:.1f}")
 
 

@@ -17,7 +17,7 @@ from drivetrain_lab.reproduction import difference, read_run, resimulate
 from drivetrain_model.description import load
 from drivetrain_ros import topics
 from fault_detector_node.labels import FaultLabel, VerdictKind
-from fault_detector_node.replay import replay
+from fault_detector_node.replay import change_fraction, replay
 
 BAGS = sorted(p for p in (Path(__file__).resolve().parents[1] / "bags").iterdir() if p.is_dir())
 REPLAY = executable("fault_detector_node", "replay_bag")
@@ -82,6 +82,24 @@ def test_replay_verdicts_agree_with_the_bag_s_ground_truth(bag):
                 assert report["verdict"] == VerdictKind.FAULT, (bag.name, report)
         assert truths
     assert judged >= 4
+
+
+def test_the_recorded_runtime_change_marks_the_window_it_falls_in_and_no_other():
+    result = replay(BAGS[0].parent / "runtime_change_healthy_to_flank_fracture_2")
+    straddling = [r for r in result.reports if change_fraction(r, result.truth) == change_fraction(r, result.truth)]
+    assert len(straddling) == 2  # 1 s windows, half overlapping
+    for report in result.reports:
+        if report not in straddling:
+            assert report["change_score"] < report["change_threshold"], report
+            assert report["change_fraction"] != report["change_fraction"] and report["consistent_fraction"] == 1.0
+    # the window with the change furthest from its ends (its other one may hold as few as 5 turns after it)
+    central = min(straddling, key=lambda r: abs(change_fraction(r, result.truth) - 0.5))
+    truth = change_fraction(central, result.truth)
+    assert central["change_score"] >= central["change_threshold"], central
+    assert central["change_fraction"] == pytest.approx(truth, abs=0.07)  # two pinion turns of 29
+    named = truth if central["verdict"] == VerdictKind.HEALTHY else 1 - truth  # the healthy or the faulty part
+    assert central["consistent_fraction"] == pytest.approx(named, abs=0.07), central
+    assert "a tooth changes" in central["summary"]
 
 
 def first_current_sidebands(report: dict) -> float:

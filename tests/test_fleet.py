@@ -12,10 +12,10 @@ import time
 import pyarrow.dataset as ds
 import pytest
 
-from drivetrain_lab.fleet import SweepError, read_sweep
+from drivetrain_lab.fleet import SweepError, fault_schedule, read_sweep, write_bag
 from drivetrain_model.faults import Fault
 from fault_detector_node.labels import FaultLabel
-from fault_detector_node.replay import replay
+from fault_detector_node.replay import change_fraction, replay, window_truth
 
 SWEEP = """
 drivetrains: [paper, small_50hz]
@@ -77,6 +77,13 @@ def test_a_killed_sweep_resumes_without_redoing_a_run_and_its_bags_and_table_are
     assert paper and all((r["verdict"] == "healthy") == (r["true_fault"] == "healthy") for r in paper)
 
 
+def assert_refused(sweep, text: str, said: str) -> None:
+    """The sweep file ``text`` is refused with a reason that says ``said``."""
+    sweep.write_text(text)
+    with pytest.raises(SweepError, match=said):
+        read_sweep(sweep)
+
+
 def test_a_sweep_file_crosses_its_lists_and_a_bad_one_is_refused_with_the_reason(tmp_path):
     sweep = tmp_path / "sweep.yaml"
     sweep.write_text(SWEEP.replace("seeds: [3]", "seeds: [3, 4]"))
@@ -89,9 +96,7 @@ def test_a_sweep_file_crosses_its_lists_and_a_bad_one_is_refused_with_the_reason
                        ("drivetrains: [nowhere]\n", "neither a preset"),
                        ("seeds: [-1]\n", "seeds are whole numbers"), ("colour: red\n", "unknown keys"),
                        ("operating_points: [{speed: 3}]\n", "an operating point is a mapping")):
-        sweep.write_text(text)
-        with pytest.raises(SweepError, match=said):
-            read_sweep(sweep)
+        assert_refused(sweep, text, said)
 
 
 def test_an_operating_point_a_run_cannot_take_is_refused_before_the_sweep_starts(tmp_path):
@@ -100,6 +105,42 @@ def test_an_operating_point_a_run_cannot_take_is_refused_before_the_sweep_starts
                         ("{supply_profile: 'soon'}", "a supply profile is 'time:frequency' pairs"),
                         ("{load_fluctuation: {random_bandwidth: 0.0}}", "random_bandwidth must be positive"),
                         ("{load_fluctuation: {colour: 1}}", "unexpected keyword")):
-        sweep.write_text(f"operating_points: [{point}]\n")
-        with pytest.raises(SweepError, match=said):
-            read_sweep(sweep)
+        assert_refused(sweep, f"operating_points: [{point}]\n", said)
+
+
+def test_a_fault_entry_may_change_during_the_recording_and_a_bad_change_is_refused(tmp_path):
+    sweep = tmp_path / "sweep.yaml"
+    sweep.write_text("faults: ['healthy -> root_fracture_2 @ 1.0 -> root_fracture_3 @ 2.5']\nduration: 3.0\n")
+    (spec,) = read_sweep(sweep)
+    assert fault_schedule(spec.fault) == [(0.0, "healthy"), (1.0, "root_fracture_2"), (2.5, "root_fracture_3")]
+    for entry, said in (("healthy -> root_fracture_2", "a change is 'label @ seconds"),
+                        ("healthy -> root_fracture_2 @ soon", "a change is 'label @ seconds"),
+                        ("healthy -> root_fracture_2 @ 2 -> healthy @ 1", "each change comes after the one before"),
+                        ("healthy -> pitting_1 @ 1", "a fault is one of"),
+                        ("healthy -> root_fracture_2 @ 3", "after the 3 s recorded")):
+        assert_refused(sweep, f"faults: ['{entry}']\nduration: 3.0\n", said)
+
+
+def test_a_run_whose_fault_changes_records_the_change_and_the_windows_it_falls_in_are_marked(tmp_path):
+    sweep = tmp_path / "sweep.yaml"
+    sweep.write_text("drivetrains: [paper]\nfaults: ['healthy -> root_fracture_4 @ 1.25']\nsettle: 2.0\n"
+                     "duration: 3.0\n")
+    (spec,) = read_sweep(sweep)
+    write_bag(spec, tmp_path / "bag")
+    result = replay(str(tmp_path / "bag"))
+    assert not result.bag.problems
+    assert [(first, str(label)) for first, label in result.truth] == [(0, "healthy"),
+                                                                       (65000, "root_fracture_4")]
+    straddling = [r for r in result.reports if "->" in window_truth(r, result.truth)]
+    assert [r["time_s"] for r in straddling] == [2.5, 3.0]
+    for report in result.reports:
+        truth = change_fraction(report, result.truth)
+        if truth != truth:
+            assert report["change_score"] < report["change_threshold"], report
+            assert report["change_fraction"] != report["change_fraction"] and report["consistent_fraction"] == 1.0
+            continue
+        assert report["change_score"] >= report["change_threshold"], report
+        assert report["change_fraction"] == pytest.approx(truth, abs=0.07)  # two pinion turns of 29
+        faulty_share = 1.0 - truth
+        named = faulty_share if report["verdict"] != "healthy" else truth
+        assert report["consistent_fraction"] == pytest.approx(named, abs=0.07), report

@@ -7,7 +7,7 @@ from drivetrain_lab.tooth_calibration import calibrate
 from fault_detector_node.labels import FaultLabel
 from fault_detector_node.tooth_trend import HORIZONS, signature, similarity
 
-from test_tooth_trend import POINTS, ZP, tooth_departure
+from helpers.pinion import POINTS, ZP, tooth_departure
 
 # (label, ringing [cycles per pitch], decay [pitches]) of a fault's departure
 FAULTS = (("root_fracture_2", 2.3, 0.8), ("root_fracture_1", 2.3, 0.5), ("flank_fracture_3", 3.1, 0.8))

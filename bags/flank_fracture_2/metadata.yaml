@@ -7,11 +7,11 @@ rosbag2_bagfile_information:
   files:
   - duration:
       nanoseconds: 3496000000
-    message_count: 1961
+    message_count: 2107
     path: flank_fracture_2.mcap
     starting_time:
       nanoseconds_since_epoch: 3000000000
-  message_count: 1961
+  message_count: 2107
   relative_file_paths:
   - flank_fracture_2.mcap
   ros_distro: rosbags
@@ -29,23 +29,23 @@ rosbag2_bagfile_information:
         RIHS01_1d37f9236637eb52a46c68df58b1ff8f5f2ea6cf57164effe33d1f917fa91847
   - message_count: 700
     topic_metadata:
-      name: /gear/acceleration
-      offered_qos_profiles: []
-      serialization_format: cdr
-      type: drivetrain_interfaces/msg/WaveformBlock
-      type_description_hash: 
-        RIHS01_2f042b523239902e8ae654c52002076ccead543c498e931622f2f07dd22c97d3
-  - message_count: 627
-    topic_metadata:
       name: /clock
       offered_qos_profiles: []
       serialization_format: cdr
       type: rosgraph_msgs/msg/Clock
       type_description_hash: 
         RIHS01_692f7a66e93a3c83e71765d033b60349ba68023a8c689a79e48078bcb5c58564
-  - message_count: 627
+  - message_count: 700
     topic_metadata:
       name: /motor/speed
+      offered_qos_profiles: []
+      serialization_format: cdr
+      type: drivetrain_interfaces/msg/WaveformBlock
+      type_description_hash: 
+        RIHS01_2f042b523239902e8ae654c52002076ccead543c498e931622f2f07dd22c97d3
+  - message_count: 700
+    topic_metadata:
+      name: /gear/acceleration
       offered_qos_profiles: []
       serialization_format: cdr
       type: drivetrain_interfaces/msg/WaveformBlock
@@ -58,5 +58,5 @@ rosbag2_bagfile_information:
       serialization_format: cdr
       type: drivetrain_interfaces/msg/FaultReport
       type_description_hash: 
-        RIHS01_05071a5a0b5ac1849f2da12015e3eb7e13b09388e36345deff52c873b5f1ff96
+        RIHS01_a7483867c52fac73bb9ed9026536bfc2a045b78089215df19d9e9a696e18a46e
   version: 9

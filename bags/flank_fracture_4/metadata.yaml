@@ -29,14 +29,6 @@ rosbag2_bagfile_information:
         RIHS01_1d37f9236637eb52a46c68df58b1ff8f5f2ea6cf57164effe33d1f917fa91847
   - message_count: 700
     topic_metadata:
-      name: /gear/acceleration
-      offered_qos_profiles: []
-      serialization_format: cdr
-      type: drivetrain_interfaces/msg/WaveformBlock
-      type_description_hash: 
-        RIHS01_2f042b523239902e8ae654c52002076ccead543c498e931622f2f07dd22c97d3
-  - message_count: 700
-    topic_metadata:
       name: /clock
       offered_qos_profiles: []
       serialization_format: cdr
@@ -51,6 +43,14 @@ rosbag2_bagfile_information:
       type: drivetrain_interfaces/msg/WaveformBlock
       type_description_hash: 
         RIHS01_2f042b523239902e8ae654c52002076ccead543c498e931622f2f07dd22c97d3
+  - message_count: 700
+    topic_metadata:
+      name: /gear/acceleration
+      offered_qos_profiles: []
+      serialization_format: cdr
+      type: drivetrain_interfaces/msg/WaveformBlock
+      type_description_hash: 
+        RIHS01_2f042b523239902e8ae654c52002076ccead543c498e931622f2f07dd22c97d3
   - message_count: 6
     topic_metadata:
       name: /detector/report
@@ -58,5 +58,5 @@ rosbag2_bagfile_information:
       serialization_format: cdr
       type: drivetrain_interfaces/msg/FaultReport
       type_description_hash: 
-        RIHS01_05071a5a0b5ac1849f2da12015e3eb7e13b09388e36345deff52c873b5f1ff96
+        RIHS01_a7483867c52fac73bb9ed9026536bfc2a045b78089215df19d9e9a696e18a46e
   version: 9

@@ -82,5 +82,5 @@ rosbag2_bagfile_information:
       serialization_format: cdr
       type: drivetrain_interfaces/msg/FaultReport
       type_description_hash: 
-        RIHS01_05071a5a0b5ac1849f2da12015e3eb7e13b09388e36345deff52c873b5f1ff96
+        RIHS01_a7483867c52fac73bb9ed9026536bfc2a045b78089215df19d9e9a696e18a46e
   version: 9

@@ -58,5 +58,15 @@ int32[] current_sideband_orders
 float64[] current_sideband_levels_db
 float64 current_floor_db
 
+# A tooth that changed while the window was taken (a fault that appeared, grew or went): the largest standardised
+# contrast at one tooth between the window's turns before and after a split [-], the contrast at which the
+# window is marked as straddling a change [-], where the change falls as a fraction of the window [-] (NaN
+# unless marked), and the share of the window in the state the verdict names [-] (1 unless marked; the
+# confidence is scaled by it). change_score is NaN for a window too short to split or not judged.
+float64 change_score
+float64 change_threshold
+float64 change_fraction
+float64 consistent_fraction
+
 # Human-readable explanation of the verdict.
 string summary

@@ -6,7 +6,8 @@ Usage: python -m drivetrain_lab.fleet SWEEP.yaml [--out DIR] [--workers N | --sc
 A sweep file crosses drivetrains (presets or description files) x faults x operating points x seeds:
 
     drivetrains: [paper, small_50hz]
-    faults: [healthy, root_fracture_4]       # labels as gear_sim_node's fault parameter takes them
+    faults: [healthy, root_fracture_4]       # labels as gear_sim_node's fault parameter takes them, or a change
+                                             # during the recording: 'healthy -> root_fracture_2 @ 1.5' (s)
     operating_points:                        # supply_frequency [Hz] (default: the drivetrain's rated one) or a
       - {load_fraction: 1.0}                 # supply_profile ('t0:f0, ...' s:Hz); load_fraction of the rated load;
       - {supply_frequency: 45.0, load_fraction: 0.5}    # load_fluctuation: LoadFluctuation's fields
@@ -96,7 +97,6 @@ OPERATING_KEYS = {"supply_frequency", "supply_profile", "load_fraction", "load_f
 def read_sweep(path: str | Path) -> list[RunSpec]:
     """Every run of the sweep file at ``path``; SweepError says what is wrong with it."""
     from drivetrain_model.description import DescriptionError, load, to_yaml
-    from drivetrain_model.faults import Fault
     try:
         data = yaml.safe_load(Path(path).read_text())
     except (OSError, yaml.YAMLError) as error:
@@ -113,11 +113,14 @@ def read_sweep(path: str | Path) -> list[RunSpec]:
         except DescriptionError as error:
             raise SweepError(f"{path}: drivetrain {error}") from None
     faults = data.get("faults", ["healthy"])
+    settle, duration = float(data.get("settle", 3.0)), float(data.get("duration", 3.0))
     for label in faults:
         try:
-            Fault.parse(label)
+            schedule = fault_schedule(label)
         except ValueError as error:
             raise SweepError(f"{path}: {error}") from None
+        if schedule[-1][0] >= duration:
+            raise SweepError(f"{path}: {label!r} changes at {schedule[-1][0]:g} s, after the {duration:g} s recorded")
     points = data.get("operating_points", [{}])
     for point in points:
         if not isinstance(point, dict) or set(point) - OPERATING_KEYS:
@@ -129,11 +132,33 @@ def read_sweep(path: str | Path) -> list[RunSpec]:
     seeds = data.get("seeds", [0])
     if not all(isinstance(s, int) and not isinstance(s, bool) and s >= 0 for s in seeds):
         raise SweepError(f"{path}: seeds are whole numbers >= 0, got {seeds}")
-    settle, duration = float(data.get("settle", 3.0)), float(data.get("duration", 3.0))
     if not (settle >= 0 and duration >= 1.0):
         raise SweepError(f"{path}: settle >= 0 s and duration >= 1 s (one detector window), got {settle}, {duration}")
     return [RunSpec(name, descriptions[name], fault, json.dumps(point, sort_keys=True), seed, settle, duration)
             for name, fault, point, seed in itertools.product(descriptions, faults, points, seeds)]
+
+
+def fault_schedule(label) -> list[tuple[float, str]]:
+    """The faults a sweep's fault entry names, with the time into the recording each applies from [s]: one label
+    (from the start), or labels changing during the recording, ``'healthy -> root_fracture_2 @ 1.5 ->
+    root_fracture_3 @ 3'``. ValueError says what is wrong with it."""
+    from drivetrain_model.faults import Fault
+    if not isinstance(label, str):
+        raise ValueError(f"a fault entry is a label or 'label -> label @ seconds ...', got {label!r}")
+    parts = [part.strip() for part in label.split("->")]
+    schedule = [(0.0, parts[0])]
+    for part in parts[1:]:
+        name, at, when = part.partition("@")
+        try:
+            seconds = float(when)
+        except ValueError:
+            raise ValueError(f"{label!r}: a change is 'label @ seconds into the recording', got {part!r}") from None
+        if not at or not seconds > schedule[-1][0]:
+            raise ValueError(f"{label!r}: each change comes after the one before it and after 0 s, got {part!r}")
+        schedule.append((seconds, name.strip()))
+    for _, name in schedule:
+        Fault.parse(name)
+    return schedule
 
 
 def check_operating_point(point: dict) -> None:
@@ -184,7 +209,8 @@ def write_bag(spec: RunSpec, path: Path) -> None:
     config, point = description.drivetrain, json.loads(spec.operating_point)
     if point.get("load_fluctuation"):
         config = dataclasses.replace(config, load=dataclasses.replace(config.load, **point["load_fluctuation"]))
-    fault = description.cracks.of(Fault.parse(spec.fault))
+    schedule = [(time, description.cracks.of(Fault.parse(name))) for time, name in fault_schedule(spec.fault)]
+    fault = schedule.pop(0)[1]
     sim = Cosimulation(config, fault, point.get("load_fraction", 1.0) * config.rated_load_torque,
                        point.get("supply_frequency", config.inverter.rated_frequency), sensor=description.sensor,
                        current_sensor=description.current_sensor)
@@ -197,16 +223,25 @@ def write_bag(spec: RunSpec, path: Path) -> None:
         start_ns = round(sim.gears.next_sample / rate * 1e9)
         writer.write(topics.absolute(topics.GEAR_DRIVETRAIN), "std_msgs/msg/String", start_ns,
                      serialize_message(String(data=to_yaml(description))))
+        def write_fault_state(state, stamp_ns: int) -> None:
+            writer.write(topics.absolute(topics.GEAR_FAULT_STATE), "drivetrain_interfaces/msg/FaultState", stamp_ns,
+                         serialize_message(streams.fault_state(state.fault.type.value, state.fault.stage,
+                                                               state.first_sample,
+                                                               round(state.first_step / config.integration_rate
+                                                                     * 1e9))))
+
         state = sim.gears.fault_state
-        writer.write(topics.absolute(topics.GEAR_FAULT_STATE), "drivetrain_interfaces/msg/FaultState", start_ns,
-                     serialize_message(streams.fault_state(state.fault.type.value, state.fault.stage,
-                                                           state.first_sample,
-                                                           round(state.first_step / config.integration_rate * 1e9))))
+        write_fault_state(state, start_ns)
         every = int(round(config.integration_rate / SPEED_RATE))
         waveform = "drivetrain_interfaces/msg/WaveformBlock"
-        for _ in range(sim.blocks_of(spec.duration)):
+        for block in range(sim.blocks_of(spec.duration)):
+            if schedule and block >= sim.blocks_of(schedule[0][0]):
+                sim.gears.request_fault(schedule.pop(0)[1])
             first_step = sim.gears.next_step
             out = sim.advance(1)
+            if sim.gears.fault_state != state:
+                state = sim.gears.fault_state
+                write_fault_state(state, round(state.first_sample / rate * 1e9))
             stamp = round(out.first_sample / rate * 1e9)
             writer.write(topics.absolute(topics.GEAR_ACCELERATION), waveform, stamp,
                          serialize_message(streams.acceleration(out.samples, rate, out.first_sample, run)))
@@ -230,7 +265,7 @@ def execute(spec: RunSpec, run_id: str, out: Path) -> dict:
     import pyarrow as pa
     import pyarrow.parquet as pq
 
-    from fault_detector_node.replay import replay
+    from fault_detector_node.replay import change_fraction, replay, window_truth
 
     started = time.perf_counter()
     bag = out / "bags" / run_id
@@ -242,7 +277,9 @@ def execute(spec: RunSpec, run_id: str, out: Path) -> dict:
     if result.bag.problems:
         raise RuntimeError(f"run {run_id}: its bag does not replay cleanly: {result.bag.problems}")
     summary = spec.summary()
-    rows = [dict(report, run_id=run_id, drivetrain=spec.drivetrain, true_fault=spec.fault, seed=spec.seed,
+    rows = [dict(report, run_id=run_id, drivetrain=spec.drivetrain, true_fault=spec.fault,
+                 true_window=window_truth(report, result.truth),
+                 true_change_fraction=change_fraction(report, result.truth), seed=spec.seed,
                  operating_point=spec.operating_point)
             for report in result.reports]
     features = out / "features" / f"{run_id}.parquet"

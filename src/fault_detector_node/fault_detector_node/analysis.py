@@ -21,7 +21,6 @@ from __future__ import annotations
 from dataclasses import dataclass, field, replace
 
 import numpy as np
-from scipy.stats import kurtosis
 
 from .spectrum import AmplitudeSpectrum, amplitude_spectrum
 
@@ -206,9 +205,11 @@ def entry_transient_deficit(tsa: np.ndarray, teeth: int, window: tuple[float, fl
 
 
 def fourth_moment_ratio(signal: np.ndarray, variance: float | None = None) -> float:
+    """The fourth central moment over ``variance`` squared (the signal's own variance by default: its kurtosis)."""
     centred = signal - signal.mean()
-    variance = float(np.mean(centred ** 2)) if variance is None else variance
-    return float(np.mean(centred ** 4) / variance ** 2)
+    squared = centred * centred
+    variance = float(squared.mean()) if variance is None else variance
+    return float(squared @ squared / squared.shape[0] / variance ** 2)
 
 
 PHASE_GRID_HALF_WIDTH = 80.0  # [baseline standard deviations] extent of the occupancy grid on each side
@@ -223,7 +224,8 @@ def phase_area(displacement: np.ndarray, velocity: np.ndarray, displacement_std:
     cells_per_side = int(2 * PHASE_GRID_HALF_WIDTH / cell)
     ix = np.clip(np.floor(displacement / (displacement_std * cell) + cells_per_side / 2), 0, cells_per_side - 1)
     iy = np.clip(np.floor(velocity / (velocity_std * cell) + cells_per_side / 2), 0, cells_per_side - 1)
-    occupied = np.bincount((ix * cells_per_side + iy).astype(np.int64), minlength=cells_per_side ** 2) > 0
+    occupied = np.zeros(cells_per_side ** 2, dtype=bool)
+    occupied[(ix * cells_per_side + iy).astype(np.int64)] = True
     return float(np.count_nonzero(occupied) * cell * cell)
 
 
@@ -274,9 +276,16 @@ def speed_fit(spectrum: AmplitudeSpectrum, fr: float, teeth: int, orders: int) -
     reference = max(float(np.median(spectrum.amplitudes)), 1e-300)
     harmonics = np.arange(1, max(int((spectrum.frequencies[-1] - (orders + 1) * fr) // (teeth * fr)), 1) + 1)
 
+    # each bin's line (``AmplitudeSpectrum.lines``: the largest bin within one) in dB, once for the many lookups
+    amplitudes = spectrum.amplitudes
+    nearby = amplitudes.copy()
+    np.maximum(nearby[1:], amplitudes[:-1], out=nearby[1:])
+    np.maximum(nearby[:-1], amplitudes[1:], out=nearby[:-1])
+    decibels = 20.0 * np.log10(nearby / reference + 1e-300)
+
     def comb(frequencies: np.ndarray) -> np.ndarray:
-        """Levels [dB] of the lines at ``frequencies`` (any shape)."""
-        return 20.0 * np.log10(spectrum.lines(frequencies) / reference + 1e-300)
+        """Levels [dB] of the lines at ``frequencies`` (any shape, within the spectrum)."""
+        return decibels[np.clip(np.rint(frequencies / spectrum.resolution).astype(int), 0, len(decibels) - 1)]
 
     levels = comb(harmonics * teeth * fr)
     halfway = comb((harmonics - 0.5) * teeth * fr)
@@ -401,7 +410,7 @@ def time_domain_features(samples: np.ndarray, shaft_frequency: float, source: st
     return WindowFeatures(
         shaft_frequency=shaft_frequency, shaft_frequency_source=source, mesh_frequency=nan, mesh_level=nan,
         second_mesh_level=nan, mesh_above_floor_db=nan, rms=peak * unit_rms,
-        kurtosis=nan if flat else float(kurtosis(unit, fisher=False)),
+        kurtosis=nan if flat else fourth_moment_ratio(unit),
         crest_factor=nan if flat else 1.0 / unit_rms, fm4=nan, na4=nan,
         entry_transient_deficit=nan)
 

@@ -25,7 +25,8 @@ from .classifier import FaultClassifier, Verdict
 from .current_signature import CurrentSignature, current_signature
 from .labels import VerdictKind
 from .order_tracking import order_tracked
-from .tooth_trend import Departure, ToothSignatures, ToothTrend, pinion_average, signature
+from .tooth_change import CHANGE_THRESHOLD, ToothChange, tooth_change
+from .tooth_trend import Departure, ToothSignatures, ToothTrend, pinion_turns, signature
 
 
 class StreamHistory:
@@ -178,6 +179,7 @@ class MonitorEvent:
     learned: Optional[MachineBaseline] = None  # the machine's baseline, complete with this window
     current: Optional[CurrentSignature] = None  # the stator current's sidebands over the window; None without it
     tooth: Optional[Departure] = None  # the tooth trend's strongest departure; None without a trend or a verdict
+    change: Optional[ToothChange] = None  # the window's most likely tooth change; None without a usable speed
 
 
 def report_fields(event: MonitorEvent) -> dict:
@@ -196,8 +198,32 @@ def report_fields(event: MonitorEvent) -> dict:
         "phase_area_ratio": features.phase_area_ratio, "summary": verdict.summary,
         "tooth_departure": event.tooth.departure if event.tooth else float("nan"),
         "tooth_departure_threshold": event.tooth.threshold if event.tooth else float("nan"),
-        **current_fields(event.current),
+        **change_fields(event.change, verdict), **current_fields(event.current),
     }
+
+
+def change_fields(change: ToothChange | None, verdict: Verdict) -> dict:
+    """The window's tooth change under FaultReport's field names (the share of the window consistent with a verdict
+    that names no state, no_data, is the whole window)."""
+    if change is None:
+        return {"change_score": float("nan"), "change_threshold": CHANGE_THRESHOLD, "change_fraction": float("nan"),
+                "consistent_fraction": 1.0}
+    consistent = 1.0 if verdict.verdict is VerdictKind.NO_DATA else \
+        change.consistent_fraction(verdict.verdict is not VerdictKind.HEALTHY)
+    return {"change_score": change.statistic, "change_threshold": CHANGE_THRESHOLD,
+            "change_fraction": change.fraction if change.found else float("nan"), "consistent_fraction": consistent}
+
+
+def straddling(verdict: Verdict, change: ToothChange | None, window: float) -> Verdict:
+    """The verdict of a window a tooth changed in, its confidence scaled by the share of the window in the state
+    it names: the window holds two states, and its features mix them."""
+    if change is None or not change.found:
+        return verdict
+    consistent = change.consistent_fraction(verdict.verdict is not VerdictKind.HEALTHY)
+    return dataclasses.replace(verdict, confidence=verdict.confidence * consistent,
+                               summary=f"{verdict.summary}; a tooth changes {change.fraction * window:.2f} s into "
+                                       f"the window (contrast {change.statistic:.1f} >= {CHANGE_THRESHOLD:g}): "
+                                       f"{consistent:.0%} of it is in the state named")
 
 
 def current_fields(signature: CurrentSignature | None) -> dict:
@@ -421,13 +447,13 @@ class WindowMonitor:
             why = speed_misfit(speed_fit(signals["spectrum"], features.shaft_frequency, self.settings.pinion_teeth,
                                          self.settings.sideband_orders), features.shaft_frequency)
         learned = None
-
-        def average() -> np.ndarray:
-            return pinion_average(signals["angle"], self.settings.tsa_points, self.settings.pinion_teeth,
-                                  self.settings.wheel_teeth)
-
+        change = average = None
+        if not why:  # a usable speed: the pinion's turns, and whether a tooth changed in them, whatever the verdict
+            turns = pinion_turns(signals["angle"], self.settings.tsa_points, self.settings.pinion_teeth,
+                                 self.settings.wheel_teeth)
+            average, change = turns.mean(axis=0), tooth_change(turns, self.settings.pinion_teeth)
         if self._declared and not why:
-            self._healthy.append((analysed[0].copy(), analysed[1], features, average()))
+            self._healthy.append((analysed[0].copy(), analysed[1], features, average))
             self._declared -= 1
             total = len(self._healthy) + self._declared
             why = f"learning this machine's healthy baseline: window {len(self._healthy)} of {total}"
@@ -454,8 +480,10 @@ class WindowMonitor:
             if why:
                 self.tooth_trend.clear()  # the trend averages consecutive judged windows
             else:
-                tooth = self.tooth_trend.add(average(), features.shaft_frequency)
+                tooth = self.tooth_trend.add(average, features.shaft_frequency)
                 verdict = tooth_verdict(verdict, tooth, self.classifier.tooth_signatures, self.settings.pinion_teeth)
+        if change is not None and verdict is not None and not why:
+            verdict = straddling(verdict, change, self.window)
         looks_healthy = verdict is None or verdict.verdict is VerdictKind.HEALTHY
         if self.baseline is None and not why and looks_healthy and len(self._learning) < self.baseline_windows:
             # the phase-portrait and NA4 baseline: the first steady windows that look healthy
@@ -464,4 +492,4 @@ class WindowMonitor:
                 self.baseline = learn_baseline([s for s, _ in self._learning], self.rate,
                                                [f for _, f in self._learning], self.settings)
         return MonitorEvent(report=(features, verdict), window_start=start, window_samples=n, unjudged=why,
-                            signals=signals, learned=learned, tooth=tooth)
+                            signals=signals, learned=learned, tooth=tooth, change=change)

@@ -188,7 +188,8 @@ class FaultDetectorNode(Node):
             self._log_once(f"no verdict: {event.unjudged}", kind=event.unjudged.split(":")[0])
         else:
             self._log_once.clear()
-        msg = FaultReport(**report_fields(event))
+        fields = report_fields(event)
+        msg = FaultReport(**fields)
         msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(round(event.window_start / rate * 1e9),
                                                                 1_000_000_000)
         msg.header.frame_id = "gearbox"
@@ -206,6 +207,8 @@ class FaultDetectorNode(Node):
             "entry_transient_deficit": features.entry_transient_deficit,
             **({"tooth_departure": event.tooth.departure, "tooth_departure_threshold": event.tooth.threshold}
                if event.tooth else {}),
+            **({key: fields[key] for key in ("change_score", "change_fraction", "consistent_fraction")}
+               if event.change else {}),
             "window_first_sample_index": event.window_start, **current_diagnostics(event.current)},
             stamp=msg.header.stamp)
 

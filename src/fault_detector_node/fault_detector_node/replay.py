@@ -135,6 +135,17 @@ def window_truth(report: dict, truth: list) -> str:
     return start if start == end else f"{start}->{end}"
 
 
+def change_fraction(report: dict, truth: list) -> float:
+    """Where the first change of the ground truth falls in a window, as a fraction of the window; NaN where none
+    falls in it."""
+    first, count = report["window_first_sample_index"], report["window_sample_count"]
+    before = truth_at(first, truth)
+    for index, _ in sorted(truth):
+        if first < index < first + count and truth_at(index, truth) != before:
+            return (index - first) / count
+    return float("nan")
+
+
 def detected_label(report: dict) -> str:
     verdict = VerdictKind(report["verdict"])
     if verdict is VerdictKind.FAULT:
@@ -147,13 +158,14 @@ def detected_label(report: dict) -> str:
 
 def print_summary(result: ReplayResult, out=sys.stdout) -> None:
     print(f"{'t [s]':>6}  {'true fault':<33} {'detector':<34} {'max SB [dB]':>11} {'FM4':>7} {'phase':>6} "
-          f"{'I f1+-fr [dB]':>13}", file=out)
+          f"{'I f1+-fr [dB]':>13}  {'tooth change':<12}", file=out)
     for r in result.reports:
         first = [level for k, level in zip(r["current_sideband_orders"], r["current_sideband_levels_db"])
                  if abs(k) == 1]
+        mark = "" if r["change_fraction"] != r["change_fraction"] else f"at {r['change_fraction']:.0%}"
         print(f"{r['time_s']:6.1f}  {window_truth(r, result.truth):<33} "
               f"{detected_label(r):<34} {max(r['sideband_levels_db'], default=float('nan')):11.1f} {r['fm4']:7.1f} "
-              f"{r['phase_area_ratio']:6.2f} {max(first, default=float('nan')):13.1f}",
+              f"{r['phase_area_ratio']:6.2f} {max(first, default=float('nan')):13.1f}  {mark:<12}",
               file=out)
     print(f"{len(result.reports)} windows from {result.bag.messages} messages of {result.bag.path}", file=out)
     for problem in result.bag.problems:

@@ -54,21 +54,28 @@ def pinion_average(angle_samples: np.ndarray, points: int, pinion_teeth: int, wh
     """The pinion's synchronous average (``points`` per turn) of a signal sampled at ``points`` per pinion turn
     (its whole turns), with the wheel's synchronous part taken out (module docstring); the plain average where
     the signal holds less than one turn of the wheel."""
+    return pinion_turns(angle_samples, points, pinion_teeth, wheel_teeth).mean(axis=0)
+
+
+def pinion_turns(angle_samples: np.ndarray, points: int, pinion_teeth: int, wheel_teeth: int) -> np.ndarray:
+    """The signal's whole pinion turns (turns x ``points``) with the wheel's synchronous part taken out, as
+    ``pinion_average`` averages them."""
     per_pitch = points // pinion_teeth
     wheel_points = per_pitch * wheel_teeth
     common = per_pitch * math.gcd(pinion_teeth, wheel_teeth)  # the period both shafts' patterns can have
     turns = angle_samples.shape[0] // points
     samples = angle_samples[:turns * points]
     n = samples.shape[0]
-    pinion = samples.reshape(turns, points).mean(axis=0)
     if n < wheel_points:
-        return pinion  # not a whole wheel turn: nothing of the wheel's to take out
+        return samples.reshape(turns, points)  # not a whole wheel turn: nothing of the wheel's to take out
+    pinion = samples.reshape(turns, points).mean(axis=0)
     wheel_count = n // wheel_points + (np.arange(wheel_points) < n % wheel_points)
     for _ in range(SEPARATION_ROUNDS):
         wheel = wheel_sums((samples.reshape(turns, points) - pinion).ravel(), wheel_points) / wheel_count
         wheel -= np.tile(wheel.reshape(-1, common).mean(axis=0), wheel_points // common)
-        pinion = (samples - np.resize(wheel, n)).reshape(turns, points).mean(axis=0)
-    return pinion
+        separated = (samples - np.resize(wheel, n)).reshape(turns, points)
+        pinion = separated.mean(axis=0)
+    return separated
 
 
 def wheel_sums(samples: np.ndarray, bins: int) -> np.ndarray:
@@ -101,9 +108,10 @@ def aligned(average: np.ndarray, template: np.ndarray) -> np.ndarray:
 
 
 def span_energies(deviation: np.ndarray, pinion_teeth: int) -> np.ndarray:
-    """The energy of ``deviation`` over each SPAN adjacent pitches, by the first of them."""
-    energy = (deviation.reshape(pinion_teeth, -1) ** 2).sum(axis=1)
-    return sum(np.roll(energy, -j) for j in range(SPAN))
+    """The energy of ``deviation`` (one turn along its last axis) over each SPAN adjacent pitches, by the first
+    of them."""
+    energy = (deviation.reshape(*deviation.shape[:-1], pinion_teeth, -1) ** 2).sum(axis=-1)
+    return sum(np.roll(energy, -j, axis=-1) for j in range(SPAN))
 
 
 def departure(deviation: np.ndarray, pinion_teeth: int) -> float:
