@@ -18,6 +18,8 @@ gearbox diagnostics and prognostics", 2000):
 """
 from __future__ import annotations
 
+import functools
+
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -119,14 +121,19 @@ class WindowFeatures:
 def integrate(acceleration: np.ndarray, sample_rate: float, highpass: float) -> tuple[np.ndarray, np.ndarray]:
     """Velocity and displacement from acceleration, integrated in the frequency domain above ``highpass``."""
     n = acceleration.shape[0]
-    spectrum = np.fft.rfft(acceleration - acceleration.mean())
+    velocity = np.fft.rfft(acceleration) * integrator(n, sample_rate, highpass)
+    velocity, displacement = np.fft.irfft(np.stack([velocity, velocity * integrator(n, sample_rate, highpass)]), n)
+    return velocity, displacement
+
+
+@functools.lru_cache(maxsize=8)
+def integrator(n: int, sample_rate: float, highpass: float) -> np.ndarray:
+    """1 / (j omega) at the one-sided spectrum's bins of ``n`` samples, 0 below ``highpass`` (and at DC)."""
     omega = 2.0 * np.pi * np.fft.rfftfreq(n, 1.0 / sample_rate)
-    keep = omega >= 2.0 * np.pi * highpass
-    velocity = np.zeros_like(spectrum)
-    velocity[keep] = spectrum[keep] / (1j * omega[keep])
-    displacement = np.zeros_like(spectrum)
-    displacement[keep] = velocity[keep] / (1j * omega[keep])
-    return np.fft.irfft(velocity, n), np.fft.irfft(displacement, n)
+    keep = (omega >= 2.0 * np.pi * highpass) & (omega > 0)
+    factor = np.zeros(omega.shape[0], dtype=complex)
+    factor[keep] = 1.0 / (1j * omega[keep])
+    return factor
 
 
 def estimate_shaft_frequency(spectrum: AmplitudeSpectrum, settings: AnalysisSettings) -> float:

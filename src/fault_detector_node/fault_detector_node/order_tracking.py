@@ -45,5 +45,7 @@ def cubic_at(samples: np.ndarray, position: np.ndarray) -> np.ndarray:
     i = np.clip(np.floor(position).astype(np.int64), 1, samples.shape[0] - 3)
     u = position - i
     a, b, c, d = samples[i - 1], samples[i], samples[i + 1], samples[i + 2]
-    return (-u * (u - 1) * (u - 2) / 6 * a + (u + 1) * (u - 1) * (u - 2) / 2 * b
-            - (u + 1) * u * (u - 2) / 2 * c + (u + 1) * u * (u - 1) / 6 * d)
+    # the four Lagrange weights -u(u-1)(u-2)/6, (u+1)(u-1)(u-2)/2, -(u+1)u(u-2)/2, (u+1)u(u-1)/6, factored
+    below, above = u - 1.0, u - 2.0
+    outer, inner = u * below, (u + 1.0) * above
+    return outer * (d * (u + 1.0) - a * above) / 6.0 + inner * (b * below - c * u) / 2.0

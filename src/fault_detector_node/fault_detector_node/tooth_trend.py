@@ -26,7 +26,7 @@ from __future__ import annotations
 import math
 from collections import deque
 from dataclasses import dataclass, field
-from functools import cached_property
+from functools import cached_property, lru_cache
 
 import numpy as np
 
@@ -94,10 +94,10 @@ def aligned(average: np.ndarray, template: np.ndarray) -> np.ndarray:
     cross = np.fft.rfft(template) * np.conj(spectrum)
     peak = int(np.argmax(np.fft.irfft(cross, n)))
     # the correlation between the samples either side of the peak, at 1/ALIGNMENT_UPSAMPLING of a sample
+    fractions, phases = fine_shifts(n)
     k = np.arange(cross.shape[0])
-    weight = np.where((k == 0) | (2 * k == n), 1.0, 2.0)  # the one-sided spectrum's bins counted as in the full one
-    shifts = peak + np.arange(-ALIGNMENT_UPSAMPLING, ALIGNMENT_UPSAMPLING + 1) / ALIGNMENT_UPSAMPLING
-    correlation = (np.exp(2j * np.pi * np.outer(shifts, k) / n) @ (weight * cross)).real
+    correlation = (phases @ (cross * np.exp(2j * np.pi * peak * k / n))).real
+    shifts = peak + fractions
     best = int(np.argmax(correlation[1:-1])) + 1
     before, at, after = correlation[best - 1:best + 2]
     curvature = before - 2 * at + after
@@ -105,6 +105,16 @@ def aligned(average: np.ndarray, template: np.ndarray) -> np.ndarray:
     rotated = np.fft.irfft(spectrum * np.exp(-2j * np.pi * k * shift / n), n)
     fit = float(rotated @ template)
     return rotated * float(template @ template) / fit if fit > 0 else rotated
+
+
+@lru_cache(maxsize=8)
+def fine_shifts(n: int) -> tuple[np.ndarray, np.ndarray]:
+    """The alignment's sub-sample shifts either side of a whole one (in samples), and the phases that turn a
+    one-sided cross spectrum of ``n`` points into the correlation at each (its bins counted as in the full one)."""
+    fractions = np.arange(-ALIGNMENT_UPSAMPLING, ALIGNMENT_UPSAMPLING + 1) / ALIGNMENT_UPSAMPLING
+    k = np.arange(n // 2 + 1)
+    weight = np.where((k == 0) | (2 * k == n), 1.0, 2.0)
+    return fractions, np.exp(2j * np.pi * np.outer(fractions, k) / n) * weight
 
 
 def span_energies(deviation: np.ndarray, pinion_teeth: int) -> np.ndarray:
