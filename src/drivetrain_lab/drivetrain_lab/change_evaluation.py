@@ -95,6 +95,7 @@ def evaluate(windows: list[dict], threshold: float) -> dict:
             "marked": marked, "judged": judged,
             "place_error_s": abs(w["change_fraction"] - w["true_change_fraction"]) * duration if marked else None,
             "consistent_error": abs(w["consistent_fraction"] - true_consistent(w)) if judged else None,
+            "names_a_part": judged and true_consistent(w) > 0,
             "unmarked_consistent_error": abs(1.0 - true_consistent(w)) if judged else None})
     return results
 
@@ -147,20 +148,26 @@ def write_report(results: dict, threshold: float, calibration: dict, path: Path,
             found = [w for key in conditions if key[0] == machine for w in results[key]["changes"].get(change, [])]
             cells.append(f"{percent(sum(w['marked'] for w in found), len(found))} of {len(found)}")
         out.append(f"| {change} | " + " | ".join(cells) + " |")
-    out += ["", "Per condition, every change together:", "", "| machine | condition | windows | marked | place error "
-            "of the marked [s] (median, max) | error of the marked windows' consistent share (mean) | the same windows "
-            "unmarked, a share of 1 (mean) |",
-            "|---|---|---|---|---|---|---|"]
+    out += ["", "Per condition, every change together. The consistent share is the share of the window in the state its "
+            "verdict names; where the verdict names neither of the window's states (a fault of another type or "
+            "stage) the true share is 0 whatever the mark says, so the marked windows are also counted by whether "
+            "their verdict names one of them and, of those, how many shares lie within 0.1 of the truth:", "",
+            "| machine | condition | windows | marked | place error of the marked [s] (median, max) | error of the "
+            "marked windows' consistent share (mean) | the same windows unmarked, a share of 1 (mean) | marked with a "
+            "verdict that names one of the states | of those, share within 0.1 |",
+            "|---|---|---|---|---|---|---|---|---|"]
     for key in conditions:
         found = [w for ws in results[key]["changes"].values() for w in ws]
         marked = [w for w in found if w["marked"]]
         judged = [w for w in marked if w["judged"]]
+        naming = [w for w in judged if w["names_a_part"]]
         places = [w["place_error_s"] for w in marked]
         out.append(f"| {key[0]} | {key[1]} | {len(found)} | {percent(len(marked), len(found))} | "
                    + (f"{np.median(places):.2f}, {max(places):.2f}" if places else "-") + " | "
                    + (f"{np.mean([w['consistent_error'] for w in judged]):.2f}" if judged else "-") + " | "
                    + (f"{np.mean([w['unmarked_consistent_error'] for w in judged]):.2f}" if judged else "-")
-                   + " |")
+                   + f" | {len(naming)} of {len(marked)} | "
+                   + f"{sum(w['consistent_error'] < 0.1 for w in naming)} of {len(naming)} |")
     path.write_text("\n".join(out) + "\n")
 
 
