@@ -148,8 +148,8 @@ def write_report(results: dict, threshold: float, calibration: dict, path: Path,
             found = [w for key in conditions if key[0] == machine for w in results[key]["changes"].get(change, [])]
             cells.append(f"{percent(sum(w['marked'] for w in found), len(found))} of {len(found)}")
         out.append(f"| {change} | " + " | ".join(cells) + " |")
-    out += ["", "Per condition, every change together. The consistent share is the share of the window in the state its "
-            "verdict names; where the verdict names neither of the window's states (a fault of another type or "
+    out += ["", "Per condition, every change together. The consistent share is the share of the window in the state "
+            "its verdict names; where the verdict names neither of the window's states (a fault of another type or "
             "stage) the true share is 0 whatever the mark says, so the marked windows are also counted by whether "
             "their verdict names one of them and, of those, how many shares lie within 0.1 of the truth:", "",
             "| machine | condition | windows | marked | place error of the marked [s] (median, max) | error of the "

@@ -4,7 +4,7 @@ each machine's own declared-healthy baseline (python -m drivetrain_lab.machine_e
 The recordings are bags of the fleet (sweeps/machine_healthy.yaml, sweeps/machine_faults.yaml: each machine a
 preset and a seed, so its own pitch errors; each recording its own noise; sweeps/machine_conditions_*.yaml: the
 same paper_realistic machines under a supply sweep and under a random load), replayed through the detector's
-replay path. Per machine and condition: the healthy bag's first ``DECLARED`` judged windows are declared healthy
+replay path. Per machine and condition: the healthy bag's first ``DECLARED_WINDOWS`` judged windows are declared healthy
 and teach the baseline; its later windows count the false alarms; every fault bag of the same machine under the
 same condition is then judged with that baseline, and without it. Writes docs/machine_evaluation.md.
 """
@@ -17,7 +17,7 @@ from pathlib import Path
 
 from fault_detector_node.labels import FaultLabel, VerdictKind
 from fault_detector_node.replay import replay
-from fault_detector_node.tooth_trend import HORIZONS
+from fault_detector_node.tooth_trend import DECLARED_WINDOWS, HORIZONS
 
 from .fleet import RunSpec, add_cluster_arguments, code_version, dask_client, read_sweep, run_sweep, runs_of
 
@@ -26,8 +26,6 @@ SWEEPS = ("sweeps/machine_healthy.yaml", "sweeps/machine_faults.yaml")
 # the same machines under a supply sweep and a random load, each with a baseline declared under that condition
 CONDITION_SWEEPS = ("sweeps/machine_conditions_healthy.yaml", "sweeps/machine_conditions_faults.yaml")
 OPERATING_SWEEP = "sweeps/operating_faults.yaml"  # the calibration's machine at constant and changing conditions
-DECLARED = 120  # windows (1 s, half overlapping: 60.5 s) declared healthy at the start of the healthy recording,
-# as many as the tooth trend's long horizon needs (fault_detector_node.tooth_trend.learnable)
 ALARMS = (VerdictKind.FAULT.value, VerdictKind.UNDETERMINED.value)
 LONG = HORIZONS[-1]  # [windows] the tooth trend's long horizon
 
@@ -68,7 +66,7 @@ def evaluate(out: Path, specs: list[RunSpec], version: str) -> dict:
     results = {}
     for drivetrain, seed, point in machines:
         healthy = latest[(drivetrain, seed, point, "healthy")]
-        learned = replay(str(out / healthy["bag"]), declare_healthy=DECLARED)
+        learned = replay(str(out / healthy["bag"]), declare_healthy=DECLARED_WINDOWS)
         plain = replay(str(out / healthy["bag"]))
         after = [r for r in learned.reports if r["verdict"] != VerdictKind.NO_DATA.value]
         learned_end = max((r["window_first_sample_index"] for r in learned.reports
@@ -109,9 +107,10 @@ def write_report(results: dict, operating: dict, path: Path, seconds: float) -> 
              " packaged calibration (the ideal `paper` machine, `make calibrate`). A machine is a preset and a seed "
              "(its own pitch errors); every recording has its own noise and load fluctuation. 'calibration': judged "
              "against the calibration's healthy gear, as the detector does until told otherwise; 'baseline': the "
-             f"healthy recording's first {DECLARED} judged windows declared healthy (`replay_bag --declare-healthy`, "
-             "the node's `~/declare_healthy`), every later window and every fault recording of the same machine under"
-             " the same condition judged against them: the features' distance from its healthy windows, and the tooth"
+             f"healthy recording's first {DECLARED_WINDOWS} judged windows declared healthy (`replay_bag "
+             "--declare-healthy`, the node's `~/declare_healthy`), every later window and every fault recording of "
+             "the same machine under the same condition judged against them: the features' distance from its"
+             " healthy windows, and the tooth"
              " trend (a pinion pitch's departure from its healthy synchronous average, the wheel's taken out, over "
              "the last judged windows; `fault_detector_node/tooth_trend.py`). A departing tooth is named by its "
              "departure's shape where that is as alike one of the tooth signatures as the calibration's machines are"

@@ -5,7 +5,7 @@ The recordings are fleet bags (sweeps/tooth_signatures_healthy.yaml, sweeps/toot
 paper_realistic machine with imperfection seeds that the held-out evaluation (``machine_evaluation``, seeds 1 and
 2) never uses, each at three steady supplies over 50-60 Hz (a departure rings the structure's resonances, which
 last longer in angle the faster the shaft turns, so its shape changes with speed). Per machine and supply: its
-healthy bag's first ``DECLARED`` windows declared healthy; each fault bag judged against that baseline through
+healthy bag's first ``DECLARED_WINDOWS`` windows declared healthy; each fault bag judged against that baseline through
 the replay path; the fault's template is the signature of the recording's mean departure from its
 HORIZONS[0]-th judged window on; as many templates vote as there are machines. The similarity threshold is set
 by the machines against each other: every departing window of a stage >= 2 recording matched against the
@@ -29,10 +29,9 @@ from fault_detector_node.classifier import DEFAULT_MODEL
 from fault_detector_node.labels import FaultLabel
 from fault_detector_node.machine import read_nameplate
 from fault_detector_node.replay import replay
-from fault_detector_node.tooth_trend import HORIZONS, ToothSignatures, signature
+from fault_detector_node.tooth_trend import DECLARED_WINDOWS, HORIZONS, ToothSignatures, signature
 
 from .fleet import add_cluster_arguments, code_version, dask_client, read_sweep, run_sweep, runs_of
-from .machine_evaluation import DECLARED
 
 ROOT = Path(__file__).resolve().parents[3]  # the repository's, from the source tree (the build links to it)
 SWEEPS = ("sweeps/tooth_signatures_healthy.yaml", "sweeps/tooth_signatures_faults.yaml")
@@ -46,7 +45,7 @@ def machine_departures(out: Path, rows: dict) -> dict:
     for (drivetrain, seed, fault, point, _), row in sorted(rows.items()):
         if fault != str(FaultLabel()):
             continue
-        learned = replay(str(out / row["bag"]), declare_healthy=DECLARED)
+        learned = replay(str(out / row["bag"]), declare_healthy=DECLARED_WINDOWS)
         if learned.baseline is None or learned.baseline.tooth is None:
             raise SystemExit(f"[tooth_calibration] {row['bag']}: no tooth baseline learned ({learned.bag.problems})")
         faults = {}

@@ -227,6 +227,11 @@ class ToothBaseline:
         return cls(template, thresholds, windows, speed_terms, reference)
 
 
+# The windows a declared-healthy period lasts unless the operator says otherwise: as many as every horizon needs
+# (``learnable``: 120 for the 40-window one, 60.5 s of 1 s windows half overlapping).
+DECLARED_WINDOWS = (OTHERS_PER_JUDGED + 1) * HORIZONS[-1]
+
+
 def learnable(declared: int) -> tuple[int, ...]:
     """The horizons ``declared`` windows can set a threshold for: each needs OTHERS_PER_JUDGED times its length
     outside the windows it judges, to make their template."""
