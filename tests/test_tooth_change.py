@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from fault_detector_node.tooth_change import CHANGE_THRESHOLD, MIN_TURNS, ToothChange, tooth_change
+from fault_detector_node.tooth_change import CHANGE_THRESHOLD, MIN_TURNS, SEARCHED_TURNS, ToothChange, tooth_change
 from fault_detector_node.tooth_trend import pinion_turns
 from helpers.pinion import PER_PITCH, POINTS, ZP, ZW, mesh, shaft_pattern, tooth_departure, window
 
@@ -52,7 +52,8 @@ def test_no_change_is_found_in_noise_a_swinging_load_or_a_steady_fault_whose_siz
     assert healthy.consistent_fraction(faulty=False) == 1.0 and steady.consistent_fraction(faulty=True) == 1.0
 
 
-def test_a_window_too_short_to_split_has_no_change_and_a_silent_one_none_found():
-    assert tooth_change(turns_of(np.zeros(TURNS), 0)[:2 * MIN_TURNS - 1], ZP) is None
+def test_a_window_of_too_few_turns_is_not_searched_and_a_silent_one_finds_none():
+    assert tooth_change(turns_of(step(10), 0)[:SEARCHED_TURNS - 1], ZP) is None
+    assert tooth_change(turns_of(step(10), 0)[:SEARCHED_TURNS], ZP).found
     silent = tooth_change(np.zeros((TURNS, POINTS)), ZP)
     assert isinstance(silent, ToothChange) and not silent.found

@@ -26,7 +26,7 @@ from pathlib import Path
 import numpy as np
 
 from fault_detector_node.labels import FaultLabel, VerdictKind
-from fault_detector_node.tooth_change import CHANGE_THRESHOLD, MIN_TURNS
+from fault_detector_node.tooth_change import CHANGE_THRESHOLD, MIN_TURNS, SEARCHED_TURNS
 
 from .fleet import add_cluster_arguments, code_version, dask_client, read_sweep, run_sweep, runs_of
 
@@ -125,7 +125,8 @@ def write_report(results: dict, threshold: float, calibration: dict, path: Path,
         f"{CHANGE_THRESHOLD:g}" + ("." if abs(threshold - CHANGE_THRESHOLD) < 1e-9 else
                                   f": NOT the value chosen here; set it to {threshold:.1f}.") +
         f" A change is placed between splits that leave {MIN_TURNS} turns either side, so one that falls in the "
-        "outer turns of a window cannot be placed there.",
+        f"outer turns of a window cannot be placed there, and a window of fewer than {SEARCHED_TURNS} turns is not "
+        "searched (no score: small_50hz's windows hold about 12).",
         "",
         "## Held-out machines (seeds other than the threshold's)",
         "",

@@ -24,9 +24,12 @@ import numpy as np
 from .tooth_trend import span_energies
 
 MIN_TURNS = 5  # either side of a split: fewer turns average too little of the noise away
+# A window of fewer turns is not searched: on small_50hz (12 turns a window) the score of windows without a change
+# reached 4.4-5.3 at its 99th percentile, against 2.3-3.1 on paper_realistic (29 turns).
+SEARCHED_TURNS = 4 * MIN_TURNS
 # The score at which a window straddles a change: the 99th percentile of the calibration machines' windows that no
 # change falls in (docs/change_evaluation.md, where it is chosen and how often it marks held-out windows).
-CHANGE_THRESHOLD = 3.6
+CHANGE_THRESHOLD = 2.8
 
 
 @dataclass(frozen=True)
@@ -60,9 +63,9 @@ def projection(rows: np.ndarray, basis: np.ndarray) -> np.ndarray:
 
 def tooth_change(turns: np.ndarray, pinion_teeth: int) -> ToothChange | None:
     """The window's most likely tooth change, from its whole pinion turns (turns x points a turn); None where it
-    holds too few turns to split."""
+    holds fewer than SEARCHED_TURNS."""
     count, points = turns.shape
-    if count < 2 * MIN_TURNS:
+    if count < SEARCHED_TURNS:
         return None
     per_pitch = points // pinion_teeth
     pitches = turns.reshape(count, pinion_teeth, per_pitch)
