@@ -55,9 +55,14 @@ def condition(point: str) -> str:
     return "±10 % random load" if "load_fluctuation" in described else "rated"
 
 
-def chosen_threshold(windows: list[dict]) -> float:
-    scores = [w["change_score"] for w in windows if w["seed"] in CALIBRATION_SEEDS and "->" not in w["true_window"]]
-    return math.ceil(np.percentile(scores, NULL_PERCENTILE) * 10) / 10
+def calibration_quiet_scores(windows: list[dict]) -> list[float]:
+    """The change scores of the calibration seeds' windows that no change falls in."""
+    return [w["change_score"] for w in windows if w["seed"] in CALIBRATION_SEEDS and "->" not in w["true_window"]]
+
+
+def chosen_threshold(quiet: list[float]) -> float:
+    """The threshold that ``calibration_quiet_scores`` set."""
+    return math.ceil(np.percentile(quiet, NULL_PERCENTILE) * 10) / 10
 
 
 def true_consistent(window: dict) -> float:
@@ -91,12 +96,13 @@ def evaluate(windows: list[dict], threshold: float) -> dict:
             continue
         duration = w["window_sample_count"] * w["time_s"] / w["window_first_sample_index"]  # [s]
         judged = w["verdict"] != VerdictKind.NO_DATA.value
+        truth = true_consistent(w) if judged else None
         cell["changes"][w["true_window"]].append({
             "marked": marked, "judged": judged,
             "place_error_s": abs(w["change_fraction"] - w["true_change_fraction"]) * duration if marked else None,
-            "consistent_error": abs(w["consistent_fraction"] - true_consistent(w)) if judged else None,
-            "names_a_part": judged and true_consistent(w) > 0,
-            "unmarked_consistent_error": abs(1.0 - true_consistent(w)) if judged else None})
+            "consistent_error": abs(w["consistent_fraction"] - truth) if judged else None,
+            "names_a_part": judged and truth > 0,
+            "unmarked_consistent_error": abs(1.0 - truth) if judged else None})
     return results
 
 
@@ -105,7 +111,7 @@ def percent(part: float, whole: float) -> str:
 
 
 def write_report(results: dict, threshold: float, calibration: dict, path: Path, seconds: float) -> None:
-    conditions = sorted({key for key in results})
+    conditions = sorted(results)
     changes = sorted({change for cell in results.values() for change in cell["changes"]})
     out = [
         "# The mark of a window that straddles a fault change",
@@ -184,8 +190,8 @@ def main(argv=None) -> int:
     with dask_client(args.workers, args.scheduler) as client:
         run_sweep(specs, args.out, client)
     windows = windows_of(args.out, runs_of(args.out, specs, version))
-    threshold = chosen_threshold(windows)
-    quiet = [w["change_score"] for w in windows if w["seed"] in CALIBRATION_SEEDS and "->" not in w["true_window"]]
+    quiet = calibration_quiet_scores(windows)
+    threshold = chosen_threshold(quiet)
     results = evaluate(windows, threshold)
     write_report(results, threshold, {"quiet": len(quiet), "largest": max(quiet)}, args.report,
                  time.perf_counter() - started)

@@ -19,7 +19,6 @@ gearbox diagnostics and prognostics", 2000):
 from __future__ import annotations
 
 import functools
-
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -121,8 +120,9 @@ class WindowFeatures:
 def integrate(acceleration: np.ndarray, sample_rate: float, highpass: float) -> tuple[np.ndarray, np.ndarray]:
     """Velocity and displacement from acceleration, integrated in the frequency domain above ``highpass``."""
     n = acceleration.shape[0]
-    velocity = np.fft.rfft(acceleration) * integrator(n, sample_rate, highpass)
-    velocity, displacement = np.fft.irfft(np.stack([velocity, velocity * integrator(n, sample_rate, highpass)]), n)
+    factor = integrator(n, sample_rate, highpass)
+    velocity = np.fft.rfft(acceleration) * factor
+    velocity, displacement = np.fft.irfft(np.stack([velocity, velocity * factor]), n)
     return velocity, displacement
 
 
@@ -283,16 +283,11 @@ def speed_fit(spectrum: AmplitudeSpectrum, fr: float, teeth: int, orders: int) -
     reference = max(float(np.median(spectrum.amplitudes)), 1e-300)
     harmonics = np.arange(1, max(int((spectrum.frequencies[-1] - (orders + 1) * fr) // (teeth * fr)), 1) + 1)
 
-    # each bin's line (``AmplitudeSpectrum.lines``: the largest bin within one) in dB, once for the many lookups
-    amplitudes = spectrum.amplitudes
-    nearby = amplitudes.copy()
-    np.maximum(nearby[1:], amplitudes[:-1], out=nearby[1:])
-    np.maximum(nearby[:-1], amplitudes[1:], out=nearby[:-1])
-    decibels = 20.0 * np.log10(nearby / reference + 1e-300)
+    decibels = 20.0 * np.log10(spectrum.nearby_lines / reference + 1e-300)  # once for the many lookups
 
     def comb(frequencies: np.ndarray) -> np.ndarray:
-        """Levels [dB] of the lines at ``frequencies`` (any shape, within the spectrum)."""
-        return decibels[np.clip(np.rint(frequencies / spectrum.resolution).astype(int), 0, len(decibels) - 1)]
+        """Levels [dB] of the lines at ``frequencies`` (any shape)."""
+        return decibels[spectrum.nearby_index(frequencies)]
 
     levels = comb(harmonics * teeth * fr)
     halfway = comb((harmonics - 0.5) * teeth * fr)

@@ -203,15 +203,19 @@ def report_fields(event: MonitorEvent) -> dict:
 
 
 def change_fields(change: ToothChange | None, verdict: Verdict) -> dict:
-    """The window's tooth change under FaultReport's field names (the share of the window consistent with a verdict
-    that names no state, no_data, is the whole window)."""
-    if change is None:
-        return {"change_score": float("nan"), "change_threshold": CHANGE_THRESHOLD, "change_fraction": float("nan"),
-                "consistent_fraction": 1.0}
-    consistent = 1.0 if verdict.verdict is VerdictKind.NO_DATA else \
-        change.consistent_fraction(verdict.verdict is not VerdictKind.HEALTHY)
-    return {"change_score": change.statistic, "change_threshold": CHANGE_THRESHOLD,
-            "change_fraction": change.fraction if change.found else float("nan"), "consistent_fraction": consistent}
+    """The window's tooth change under FaultReport's field names."""
+    found = change is not None and change.found
+    return {"change_score": change.statistic if change is not None else float("nan"),
+            "change_threshold": CHANGE_THRESHOLD, "change_fraction": change.fraction if found else float("nan"),
+            "consistent_fraction": consistent_share(change, verdict)}
+
+
+def consistent_share(change: ToothChange | None, verdict: Verdict) -> float:
+    """The share of the window in the state ``verdict`` names: the whole window where no change is found, or
+    where the verdict names no state (no_data)."""
+    if change is None or verdict.verdict is VerdictKind.NO_DATA:
+        return 1.0
+    return change.consistent_fraction(verdict.verdict is not VerdictKind.HEALTHY)
 
 
 def straddling(verdict: Verdict, change: ToothChange | None, window: float) -> Verdict:
@@ -219,7 +223,7 @@ def straddling(verdict: Verdict, change: ToothChange | None, window: float) -> V
     it names: the window holds two states, and its features mix them."""
     if change is None or not change.found:
         return verdict
-    consistent = change.consistent_fraction(verdict.verdict is not VerdictKind.HEALTHY)
+    consistent = consistent_share(change, verdict)
     return dataclasses.replace(verdict, confidence=verdict.confidence * consistent,
                                summary=f"{verdict.summary}; a tooth changes {change.fraction * window:.2f} s into "
                                        f"the window (contrast {change.statistic:.1f} >= {CHANGE_THRESHOLD:g}): "
@@ -482,7 +486,7 @@ class WindowMonitor:
             else:
                 tooth = self.tooth_trend.add(average, features.shaft_frequency)
                 verdict = tooth_verdict(verdict, tooth, self.classifier.tooth_signatures, self.settings.pinion_teeth)
-        if change is not None and verdict is not None and not why:
+        if verdict is not None and not why:
             verdict = straddling(verdict, change, self.window)
         looks_healthy = verdict is None or verdict.verdict is VerdictKind.HEALTHY
         if self.baseline is None and not why and looks_healthy and len(self._learning) < self.baseline_windows:

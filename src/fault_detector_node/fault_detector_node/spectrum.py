@@ -28,10 +28,28 @@ class AmplitudeSpectrum:
     def lines(self, frequencies: np.ndarray, search_bins: int = 1) -> np.ndarray:
         """``line`` of every frequency in ``frequencies`` (any shape) at once; ``line`` stays the scalar path,
         which the analysis calls many times a window and which a slice serves five times faster."""
+        if search_bins == 1:
+            return self.nearby_lines[self.nearby_index(frequencies)]
         centre = np.rint(np.asarray(frequencies) / self.resolution).astype(int)
         offsets = np.arange(-search_bins, search_bins + 1).reshape((-1,) + (1,) * centre.ndim)
         bins = np.clip(centre[None, ...] + offsets, 0, len(self.amplitudes) - 1)
         return self.amplitudes[bins].max(axis=0)
+
+    @functools.cached_property
+    def nearby_lines(self) -> np.ndarray:
+        """Every bin's ``line`` within one bin, between the end bins' own amplitudes (the line beyond either end),
+        read at ``nearby_index``: what ``lines`` reads for its default search, which the speed fit asks of
+        thousands of frequencies."""
+        amplitudes = self.amplitudes
+        nearby = amplitudes.copy()
+        np.maximum(nearby[1:], amplitudes[:-1], out=nearby[1:])
+        np.maximum(nearby[:-1], amplitudes[1:], out=nearby[:-1])
+        return np.concatenate([amplitudes[:1], nearby, amplitudes[-1:]])
+
+    def nearby_index(self, frequencies: np.ndarray) -> np.ndarray:
+        """Where ``nearby_lines`` holds the line at each of ``frequencies`` (any shape)."""
+        centre = np.rint(np.asarray(frequencies) / self.resolution).astype(int)
+        return np.clip(centre, -1, len(self.amplitudes)) + 1
 
     def peak_frequency(self, frequency: float, search_bins: int = 1) -> float:
         centre = int(round(frequency / self.resolution))
