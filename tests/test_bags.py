@@ -135,8 +135,8 @@ def test_the_realistic_pair_s_runout_puts_f_r_sidebands_into_its_current_as_stro
 @pytest.mark.parametrize("bag", BAGS, ids=[b.name for b in BAGS])
 def test_the_physics_still_produces_the_committed_bags_sample_for_sample(bag):
     """The graph is lock-step and deterministic: the offline co-simulation of a bag's fault schedule gives its
-    accelerometer and stator current samples exactly. A change that moves the physics fails here (and must
-    re-record the bags)."""
+    accelerometer and stator current samples exactly, on any x86-64 machine (docs/model_parameters.md, the
+    co-simulation). A change that moves the physics fails here (and must re-record the bags)."""
     run = read_run(bag)
     accel, currents = resimulate(run)
     assert difference(run.accel.samples, accel) == (0.0, 0.0)
@@ -200,13 +200,19 @@ def listed_messages(bag: Path) -> int:
         "rosbag2_bagfile_information"]["topics_with_message_count"])
 
 
+# Bytes overwritten with zeros: more than the largest message (400 accelerometer samples, 12.8 kB), so that the
+# damage reaches a record's framing wherever it falls. Damage inside one message's samples alone is not seen in
+# an uncompressed chunk: the writer (rosbags) leaves its CRC out.
+DAMAGE = 16384
+
+
 def replay_with_zeros_in_the_middle(bag: Path) -> tuple[int, int, str]:
-    """(messages metadata.yaml lists, messages the replay read, its output) after 4 KiB of the bag's .mcap, in
-    the middle, are overwritten with zeros."""
+    """(messages metadata.yaml lists, messages the replay read, its output) after DAMAGE bytes of the bag's
+    .mcap, in the middle, are overwritten with zeros."""
     mcap = next(bag.glob("*.mcap"))
     data = bytearray(mcap.read_bytes())
     middle = len(data) // 2
-    data[middle:middle + 4096] = bytes(4096)
+    data[middle:middle + DAMAGE] = bytes(DAMAGE)
     mcap.write_bytes(bytes(data))
     code, out = run_replay(bag)
     assert "Traceback" not in out, out
@@ -221,7 +227,7 @@ def test_damaged_bags_give_a_clear_message_and_what_can_be_recovered(tmp_path):
     code, out = run_replay(no_meta)
     assert "no metadata.yaml" in out and "healthy" in out and "Traceback" not in out, out
 
-    # The recorder's default, uncompressed chunks: 4 KiB of zeros cost the messages they cover, not the chunk
+    # The recorder's default, uncompressed chunks: 16 KiB of zeros cost the messages they cover, not the chunk
     # (about a third of the bag) they are in
     uncompressed = tmp_path / "uncompressed"
     rewrite(source, uncompressed, "none")

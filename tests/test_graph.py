@@ -60,9 +60,10 @@ def runtime_fault_change(graph):
     assert change.stage == 4
     k = change.first_sample_index
     assert k >= 5 * RATE
-    # gear/fault_state and gear/acceleration are separate topics: the block that starts at k may come second.
+    # a change applies from the first sample of an exchange block (the motor's 5 ms by default); the samples
+    # reach the collector in messages of 20 ms, which need not start there
+    assert k % round(0.005 * RATE) == 0, "the change applies from a block's first sample"
     graph.until_samples(k + 1)
-    assert any(b.first_sample_index == k for b in c.accel), "the change applies from a block's first sample"
     graph.until_samples(k + 2 * RATE)
     with c.lock:
         y = stream(list(c.accel))[:, 1]

@@ -79,7 +79,7 @@ def test_a_stopped_and_a_stalled_machine_give_no_verdict_and_the_detector_resume
     assert all(alive), results
     assert_clean_exit(results)
     # once per state (stopped, then stalled, judged windows between them), not once per window
-    assert results["detector"][1].count("no verdict: shaft too slow") == 2
+    assert results["detector"][1].count("no verdict: shaft too slow") == 2, results["detector"][1]
     assert "RuntimeWarning" not in results["detector"][1]  # start-up, stop and stall leave numpy nothing to warn of
 
 

@@ -3,15 +3,15 @@ rosbag2_bagfile_information:
   compression_mode: ''
   custom_data: null
   duration:
-    nanoseconds: 3496000000
+    nanoseconds: 3495000000
   files:
   - duration:
-      nanoseconds: 3496000000
-    message_count: 2107
+      nanoseconds: 3495000000
+    message_count: 1057
     path: interior_fatigue_1.mcap
     starting_time:
       nanoseconds_since_epoch: 3000000000
-  message_count: 2107
+  message_count: 1057
   relative_file_paths:
   - interior_fatigue_1.mcap
   ros_distro: rosbags
@@ -35,17 +35,17 @@ rosbag2_bagfile_information:
       type: rosgraph_msgs/msg/Clock
       type_description_hash: 
         RIHS01_692f7a66e93a3c83e71765d033b60349ba68023a8c689a79e48078bcb5c58564
-  - message_count: 700
+  - message_count: 175
     topic_metadata:
-      name: /motor/speed
+      name: /gear/acceleration
       offered_qos_profiles: []
       serialization_format: cdr
       type: drivetrain_interfaces/msg/WaveformBlock
       type_description_hash: 
         RIHS01_2f042b523239902e8ae654c52002076ccead543c498e931622f2f07dd22c97d3
-  - message_count: 700
+  - message_count: 175
     topic_metadata:
-      name: /gear/acceleration
+      name: /motor/speed
       offered_qos_profiles: []
       serialization_format: cdr
       type: drivetrain_interfaces/msg/WaveformBlock

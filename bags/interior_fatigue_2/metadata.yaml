@@ -3,15 +3,15 @@ rosbag2_bagfile_information:
   compression_mode: ''
   custom_data: null
   duration:
-    nanoseconds: 3496000000
+    nanoseconds: 3495000000
   files:
   - duration:
-      nanoseconds: 3496000000
-    message_count: 2807
+      nanoseconds: 3495000000
+    message_count: 1232
     path: interior_fatigue_2.mcap
     starting_time:
       nanoseconds_since_epoch: 3000000000
-  message_count: 2807
+  message_count: 1232
   relative_file_paths:
   - interior_fatigue_2.mcap
   ros_distro: rosbags
@@ -35,7 +35,7 @@ rosbag2_bagfile_information:
       type: rosgraph_msgs/msg/Clock
       type_description_hash: 
         RIHS01_692f7a66e93a3c83e71765d033b60349ba68023a8c689a79e48078bcb5c58564
-  - message_count: 700
+  - message_count: 175
     topic_metadata:
       name: /motor/current
       offered_qos_profiles: []
@@ -43,7 +43,7 @@ rosbag2_bagfile_information:
       type: drivetrain_interfaces/msg/WaveformBlock
       type_description_hash: 
         RIHS01_2f042b523239902e8ae654c52002076ccead543c498e931622f2f07dd22c97d3
-  - message_count: 700
+  - message_count: 175
     topic_metadata:
       name: /motor/speed
       offered_qos_profiles: []
@@ -51,7 +51,7 @@ rosbag2_bagfile_information:
       type: drivetrain_interfaces/msg/WaveformBlock
       type_description_hash: 
         RIHS01_2f042b523239902e8ae654c52002076ccead543c498e931622f2f07dd22c97d3
-  - message_count: 700
+  - message_count: 175
     topic_metadata:
       name: /gear/acceleration
       offered_qos_profiles: []

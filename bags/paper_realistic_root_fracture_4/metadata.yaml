@@ -3,15 +3,15 @@ rosbag2_bagfile_information:
   compression_mode: ''
   custom_data: null
   duration:
-    nanoseconds: 3496000000
+    nanoseconds: 3495000000
   files:
   - duration:
-      nanoseconds: 3496000000
-    message_count: 3508
+      nanoseconds: 3495000000
+    message_count: 1408
     path: paper_realistic_root_fracture_4.mcap
     starting_time:
       nanoseconds_since_epoch: 3000000000
-  message_count: 3508
+  message_count: 1408
   relative_file_paths:
   - paper_realistic_root_fracture_4.mcap
   ros_distro: rosbags
@@ -37,29 +37,13 @@ rosbag2_bagfile_information:
         RIHS01_df668c740482bbd48fb39d76a70dfd4bd59db1288021743503259e948f6b1a18
   - message_count: 700
     topic_metadata:
-      name: /gear/acceleration
-      offered_qos_profiles: []
-      serialization_format: cdr
-      type: drivetrain_interfaces/msg/WaveformBlock
-      type_description_hash: 
-        RIHS01_2f042b523239902e8ae654c52002076ccead543c498e931622f2f07dd22c97d3
-  - message_count: 700
-    topic_metadata:
-      name: /gear/keyphasor
-      offered_qos_profiles: []
-      serialization_format: cdr
-      type: drivetrain_interfaces/msg/WaveformBlock
-      type_description_hash: 
-        RIHS01_2f042b523239902e8ae654c52002076ccead543c498e931622f2f07dd22c97d3
-  - message_count: 700
-    topic_metadata:
       name: /clock
       offered_qos_profiles: []
       serialization_format: cdr
       type: rosgraph_msgs/msg/Clock
       type_description_hash: 
         RIHS01_692f7a66e93a3c83e71765d033b60349ba68023a8c689a79e48078bcb5c58564
-  - message_count: 700
+  - message_count: 175
     topic_metadata:
       name: /motor/current
       offered_qos_profiles: []
@@ -67,9 +51,25 @@ rosbag2_bagfile_information:
       type: drivetrain_interfaces/msg/WaveformBlock
       type_description_hash: 
         RIHS01_2f042b523239902e8ae654c52002076ccead543c498e931622f2f07dd22c97d3
-  - message_count: 700
+  - message_count: 175
     topic_metadata:
       name: /motor/speed
+      offered_qos_profiles: []
+      serialization_format: cdr
+      type: drivetrain_interfaces/msg/WaveformBlock
+      type_description_hash: 
+        RIHS01_2f042b523239902e8ae654c52002076ccead543c498e931622f2f07dd22c97d3
+  - message_count: 175
+    topic_metadata:
+      name: /gear/acceleration
+      offered_qos_profiles: []
+      serialization_format: cdr
+      type: drivetrain_interfaces/msg/WaveformBlock
+      type_description_hash: 
+        RIHS01_2f042b523239902e8ae654c52002076ccead543c498e931622f2f07dd22c97d3
+  - message_count: 175
+    topic_metadata:
+      name: /gear/keyphasor
       offered_qos_profiles: []
       serialization_format: cdr
       type: drivetrain_interfaces/msg/WaveformBlock

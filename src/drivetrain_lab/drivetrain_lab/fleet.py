@@ -193,7 +193,6 @@ SPEED_RATE = 1000.0  # [Hz] of motor/speed, as motor_node publishes it
 
 def write_bag(spec: RunSpec, path: Path) -> None:
     """Simulate the run and write its bag at ``path`` (a new directory)."""
-    import numpy as np
     from rclpy.serialization import serialize_message
     from std_msgs.msg import String
 
@@ -234,6 +233,30 @@ def write_bag(spec: RunSpec, path: Path) -> None:
         write_fault_state(state, start_ns)
         every = int(round(config.integration_rate / SPEED_RATE))
         waveform = "drivetrain_interfaces/msg/WaveformBlock"
+        # the nodes' message layout: each stream's samples gathered over streams.STREAM_PERIOD
+        gear_batches = streams.StreamBatcher.for_period(streams.STREAM_PERIOD, rate)
+        speed_batches = streams.StreamBatcher.for_period(streams.STREAM_PERIOD, SPEED_RATE)
+        current_batches = streams.StreamBatcher.for_period(streams.STREAM_PERIOD, current_rate)
+
+        def write_samples(gear: list, speeds: list, currents: list) -> None:
+            for batch in gear:
+                samples, keyphasor = batch.parts
+                stamp = round(batch.first_sample / rate * 1e9)
+                writer.write(topics.absolute(topics.GEAR_ACCELERATION), waveform, stamp,
+                             serialize_message(streams.acceleration(samples, rate, batch.first_sample, run)))
+                writer.write(topics.absolute(topics.GEAR_KEYPHASOR), waveform, stamp,
+                             serialize_message(streams.keyphasor(keyphasor, rate, batch.first_sample, run)))
+            for batch in speeds:
+                writer.write(topics.absolute(topics.MOTOR_SPEED), waveform,
+                             round(batch.first_sample / SPEED_RATE * 1e9),
+                             serialize_message(streams.rotor_speed(batch.parts[0], SPEED_RATE, batch.first_sample,
+                                                                   run)))
+            for batch in currents:
+                writer.write(topics.absolute(topics.MOTOR_CURRENT), waveform,
+                             round(batch.first_sample / current_rate * 1e9),
+                             serialize_message(streams.stator_current(batch.parts[0], current_rate,
+                                                                      batch.first_sample, run)))
+
         for block in range(sim.blocks_of(spec.duration)):
             if schedule and block >= sim.blocks_of(schedule[0][0]):
                 sim.gears.request_fault(schedule.pop(0)[1])
@@ -242,20 +265,11 @@ def write_bag(spec: RunSpec, path: Path) -> None:
             if sim.gears.fault_state != state:
                 state = sim.gears.fault_state
                 write_fault_state(state, round(state.first_sample / rate * 1e9))
-            stamp = round(out.first_sample / rate * 1e9)
-            writer.write(topics.absolute(topics.GEAR_ACCELERATION), waveform, stamp,
-                         serialize_message(streams.acceleration(out.samples, rate, out.first_sample, run)))
-            writer.write(topics.absolute(topics.GEAR_KEYPHASOR), waveform, stamp,
-                         serialize_message(streams.keyphasor(out.keyphasor, rate, out.first_sample, run)))
             first_speed, speed = decimated(first_step, out.fine.pinion_speed, every)
-            speed = np.ascontiguousarray(speed)
-            writer.write(topics.absolute(topics.MOTOR_SPEED), waveform, round(first_speed / SPEED_RATE * 1e9),
-                         serialize_message(streams.rotor_speed(speed, SPEED_RATE, first_speed, run)))
-            if out.currents.shape[0]:
-                writer.write(topics.absolute(topics.MOTOR_CURRENT), waveform,
-                             round(out.first_current_sample / current_rate * 1e9),
-                             serialize_message(streams.stator_current(out.currents, current_rate,
-                                                                      out.first_current_sample, run)))
+            write_samples(gear_batches.add(out.first_sample, run, out.samples, out.keyphasor),
+                          speed_batches.add(first_speed, run, speed),
+                          current_batches.add(out.first_current_sample, run, out.currents))
+        write_samples(gear_batches.flush(), speed_batches.flush(), current_batches.flush())
     finally:
         writer.close()
 

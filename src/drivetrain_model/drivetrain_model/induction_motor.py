@@ -135,7 +135,18 @@ def block_mean(values: np.ndarray) -> float:
     carries. The Hann weight suppresses components above 2 / block length by (f T)^-3 more.
     """
     weights, total = _hann_weights(values.shape[0])
-    return float(np.dot(weights, values) / total)
+    return _weighted_sum(weights, values) / total
+
+
+@kernel
+def _weighted_sum(weights, values):
+    """sum_i weights[i] values[i], added in index order: the same on every CPU (a BLAS dot product is summed in
+    an order of its CPU-specific kernel's choosing, and the exchange's chaotic runs, those with contact loss,
+    carry a last-bit difference into every later sample)."""
+    total = 0.0
+    for i in range(values.shape[0]):
+        total += weights[i] * values[i]
+    return total
 
 
 @functools.lru_cache(maxsize=8)
@@ -173,7 +184,13 @@ def phase_currents(alpha_beta: np.ndarray) -> np.ndarray:
 class MotorBlock:
     torque: np.ndarray  # [N m] electromagnetic torque per step
     speed: np.ndarray  # [rad/s] shaft speed at the end of each step, as the motor sees it
-    stator_currents: np.ndarray  # (n, 3) [A] the phase currents a, b, c at the end of each step
+    stator_alpha_beta: np.ndarray  # (n, 2) [A] the stator current in the stationary frame at the end of each step
+
+    @property
+    def stator_currents(self) -> np.ndarray:
+        """(n, 3) [A] the phase currents a, b, c at the end of each step (computed when asked: the exchange asks
+        after it has sent the torque)."""
+        return phase_currents(self.stator_alpha_beta)
 
 
 @dataclass
@@ -258,7 +275,7 @@ class MotorModel:
                                             load, inertia, friction, drift)
         self._previous = _BlockSummary(block_mean(speed), float(speed[-1]))
         self.step_index += n
-        return MotorBlock(torque, speed, phase_currents(stator))
+        return MotorBlock(torque, speed, stator)
 
 
 STALL_SLIP = 0.5  # [-] a slip this large is far beyond the breakdown slip (about 0.1 for Table 5's motor)

@@ -4,13 +4,16 @@ plus white noise.
 The anti-aliasing filter is a linear-phase FIR (Kaiser window) with its passband edge at 0.4 of the output
 rate and at least 80 dB of stopband attenuation above the output Nyquist frequency. It is evaluated only at
 the kept samples (polyphase decimation: 1/decimation of the work of filtering every fine sample) and keeps
-the last fine samples between blocks, so block after block gives the same samples as one long run.
+the last fine samples between blocks, so block after block gives the same samples as one long run. Each output
+is summed in a fixed order (``decimating_fir``), not by a BLAS kernel, whose order depends on the CPU: the
+samples are then the same on every machine.
 """
 from __future__ import annotations
 
 import numpy as np
-from numpy.lib.stride_tricks import sliding_window_view
 from scipy import signal
+
+from .jit import kernel
 
 
 PASSBAND = 0.4  # [-] the filter's passband edge as a fraction of the output rate (0.8 of its Nyquist frequency)
@@ -68,11 +71,34 @@ class AntiAliasedSampler:
         """Fine-step signal (n, channels) -> output-rate samples (m, channels)."""
         extended = np.concatenate([self._history, fine])
         taps = len(self.taps)
-        # windows[j] holds the fine samples that output j is made of, oldest first: (m, channels, taps)
-        windows = sliding_window_view(extended, taps, axis=0)[self._phase::self.decimation]
-        picked = windows @ self._reversed_taps
+        outputs = len(range(self._phase, extended.shape[0] - taps + 1, self.decimation))
+        picked = np.empty((outputs, extended.shape[1]))
+        decimating_fir(extended, self._reversed_taps, self._phase, self.decimation, picked)
         self._history = extended[extended.shape[0] - (taps - 1):]
         self._phase = (self._phase - fine.shape[0]) % self.decimation
         if self.noise_std > 0:
             picked = picked + self._rng.normal(0.0, self.noise_std, picked.shape)
         return picked
+
+
+@kernel
+def decimating_fir(extended, reversed_taps, phase, decimation, out):
+    """out[j, c] = sum_k extended[phase + j decimation + k, c] reversed_taps[k]: output j is made of the fine
+    samples from phase + j decimation on, oldest first. Four partial sums over every fourth tap, added in that
+    order, keep the adds of one output off a single chain of dependent operations."""
+    taps = reversed_taps.shape[0]
+    for j in range(out.shape[0]):
+        start = phase + j * decimation
+        for c in range(out.shape[1]):
+            s0 = s1 = s2 = s3 = 0.0
+            k = 0
+            while k + 4 <= taps:
+                s0 += extended[start + k, c] * reversed_taps[k]
+                s1 += extended[start + k + 1, c] * reversed_taps[k + 1]
+                s2 += extended[start + k + 2, c] * reversed_taps[k + 2]
+                s3 += extended[start + k + 3, c] * reversed_taps[k + 3]
+                k += 4
+            while k < taps:
+                s0 += extended[start + k, c] * reversed_taps[k]
+                k += 1
+            out[j, c] = (s0 + s1) + (s2 + s3)

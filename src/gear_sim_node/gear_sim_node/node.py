@@ -1,9 +1,10 @@
 """ROS 2 adapter of the gear pair: the answering side of the lock-step motor/gear exchange.
 
-The exchange rules are ``drivetrain_model.exchange.GearExchange``'s; this node carries them over DDS. Per
-torque block: the accelerations go out on ``gear/acceleration`` (20 kHz by default), the answer on
-``gear/shaft_speed``. A fault or load change takes effect at the next block; the ground truth goes out
-latched on ``gear/fault_state`` with the first accelerometer sample it applies to.
+The exchange rules are ``drivetrain_model.exchange.GearExchange``'s; this node carries them over DDS. Each
+torque block is answered on ``gear/shaft_speed`` at once; its accelerations (20 kHz by default) and key-phasor
+are gathered over ``stream_period`` and go out on ``gear/acceleration`` and ``gear/keyphasor`` (the answer is
+on the exchange's critical path, the streams are not). A fault or load change takes effect at the next block;
+the ground truth goes out latched on ``gear/fault_state`` with the first accelerometer sample it applies to.
 """
 from __future__ import annotations
 
@@ -44,8 +45,9 @@ interior_fatigue_1-2), changeable at runtime in one set (ros2 param set /gear_si
 fault_type and fault_stage read it back field by field (they follow fault; at start either fault or the two may
 be given); load_torque [N m] on gear 2 and what it adds, load_ripple_amplitude [N m] at load_ripple_frequency
 [Hz] and load_noise_std [N m] of bandwidth load_noise_bandwidth [Hz] (all changeable at runtime); noise_std
-[m/s^2]; output_sample_rate [Hz] and random_seed (fixed at start). Also publishes the key-phasor
-(gear/keyphasor) and the description simulated (gear/drivetrain, latched)."""
+[m/s^2]; output_sample_rate [Hz], random_seed and stream_period [s] (the simulated time gathered into each
+acceleration and key-phasor message; fixed at start). Also publishes the key-phasor (gear/keyphasor) and the
+description simulated (gear/drivetrain, latched)."""
 
 SILENCE_ERROR_AFTER = 2.0  # [s] wall time without a torque block before the gear node reports its peer lost
 NOTICE_HOLD = 10.0  # [s] wall time a restart or a refused block stays in the diagnostics
@@ -116,6 +118,9 @@ class GearSimNode(Node):
                         "[m/s^2]", low=0.0, high=1e4)
         seed = declare(self, "random_seed", sensor.seed, "Seed of the sensor noise", low=0, high=2**31 - 1,
                        read_only=True)
+        period = declare(self, "stream_period", streams.STREAM_PERIOD, "Simulated time of samples gathered into "
+                         "each gear/acceleration and gear/keyphasor message [s]; 0: one message per exchanged "
+                         "block", low=0.0, high=1.0, read_only=True)
         fluctuation = config.load
         for name, field, unit, what in LOAD_FLUCTUATION:
             declare(self, name, getattr(fluctuation, field), f"{what} [{unit}] the brake torque adds to load_torque; "
@@ -135,6 +140,7 @@ class GearSimNode(Node):
         self._mirroring = False  # the node itself is bringing fault_type and fault_stage in line with fault
         self._exchange = GearExchange(config, fault, load, dataclasses.replace(
             sensor, output_rate=rate, noise_std=noise, seed=seed))
+        self._batcher = streams.StreamBatcher.for_period(period, rate)
         self._accel_pub = self.create_publisher(WaveformBlock, topics.GEAR_ACCELERATION,
                                                 topics.GRAPH_TOPICS[topics.GEAR_ACCELERATION].qos)
         self._keyphasor_pub = self.create_publisher(WaveformBlock, topics.GEAR_KEYPHASOR,
@@ -207,10 +213,15 @@ class GearSimNode(Node):
             self._publish_fault_state(step.fault_state)
         if step.answer is not None and not step.simulated:
             self._publish_answer(step.answer, block_steps)
-        if step.samples.shape[0]:
-            rate, run = self._exchange.sensor.output_rate, self._exchange.run
-            self._accel_pub.publish(streams.acceleration(step.samples, rate, step.first_sample, run))
-            self._keyphasor_pub.publish(streams.keyphasor(step.keyphasor, rate, step.first_sample, run))
+        self._publish_samples(self._batcher.add(step.first_sample, self._exchange.run or 0, step.samples,
+                                                step.keyphasor))
+
+    def _publish_samples(self, batches: list[streams.Batch]) -> None:
+        rate = self._exchange.sensor.output_rate
+        for batch in batches:
+            samples, keyphasor = batch.parts
+            self._accel_pub.publish(streams.acceleration(samples, rate, batch.first_sample, batch.run))
+            self._keyphasor_pub.publish(streams.keyphasor(keyphasor, rate, batch.first_sample, batch.run))
 
     # -- parameters ------------------------------------------------------------------------------------
     def _validate_parameters(self, params) -> SetParametersResult:
@@ -295,6 +306,7 @@ class GearSimNode(Node):
             self._diagnostics.publish(OK, "running", values)
 
     def destroy_node(self):
+        self._publish_samples(self._batcher.flush())
         self.get_logger().info(f"simulated {self._exchange.next_step / self._config.integration_rate:.3f} s; model "
                                f"compute {self._compute_seconds:.3f} s")
         super().destroy_node()

@@ -42,7 +42,8 @@ takes the shaft's mean speed and mesh torque over each block from gear_sim_node 
 Parameters: drivetrain (a packaged preset or a description file: the motor, the inverter, the integration
 rate, the current probes; fixed at start), supply_frequency [Hz] (runtime changes ramp), supply_profile
 ('t0:f0, t1:f1, ...' s:Hz, a setpoint over time: ramps and sweeps), block_duration [s], real_time_factor (1.0
-paces to the wall clock, 0 runs as fast as the exchange allows), joint_state_rate [Hz]."""
+paces to the wall clock, 0 runs as fast as the exchange allows), joint_state_rate [Hz], stream_period [s]
+(the simulated time gathered into each current and speed message)."""
 
 SPEED_DECIMATION_RATE = 1000.0  # [Hz] of motor/speed
 WAITING_WARN_AFTER = 2.0  # [s] wall time without an answer from the gear node before a warning
@@ -76,6 +77,9 @@ class MotorNode(Node):
                             "fast as the exchange allows", low=0.0, high=1000.0)
         joint_rate = declare(self, "joint_state_rate", 50.0, "JointState messages per simulated second [Hz]",
                              low=0.1, high=1000.0, read_only=True)
+        period = declare(self, "stream_period", streams.STREAM_PERIOD, "Simulated time of samples gathered into "
+                         "each motor/current and motor/speed message [s]; 0: one message per exchanged block",
+                         low=0.0, high=1.0, read_only=True)
         self._publishes_clock = declare(self, "publish_clock", True, "Publish /clock (the simulated time at each "
                                         "block start); only one drivetrain in a domain may: false for the "
                                         "others of a plant", read_only=True)
@@ -99,6 +103,8 @@ class MotorNode(Node):
         self._rate = rate
         self._speed_every = max(1, int(round(rate / SPEED_DECIMATION_RATE)))
         self._joint_every = max(1, int(round(1.0 / (joint_rate * block_steps / rate))))
+        self._current_batcher = streams.StreamBatcher.for_period(period, self._current_rate)
+        self._speed_batcher = streams.StreamBatcher.for_period(period, rate / self._speed_every)
         self._torque_pub = self.create_publisher(WaveformBlock, topics.MOTOR_TORQUE,
                                                  topics.GRAPH_TOPICS[topics.MOTOR_TORQUE].qos)
         self._speed_pub = self.create_publisher(WaveformBlock, topics.MOTOR_SPEED,
@@ -197,17 +203,21 @@ class MotorNode(Node):
             joint.header.stamp = clock.clock
             joint.header.frame_id = "motor_shaft"
             self._joint_pub.publish(joint)
-        if block.currents.shape[0]:
-            self._current_pub.publish(streams.stator_current(block.currents, self._current_rate,
-                                                             block.first_current_sample, block.run))
         speed_first, speed = block.speed_samples(self._speed_every)
-        if speed.size:
-            self._speed_pub.publish(streams.rotor_speed(speed, self._rate / self._speed_every, speed_first,
-                                                        block.run))
+        self._publish_samples(self._current_batcher.add(block.first_current_sample, block.run, block.currents),
+                              self._speed_batcher.add(speed_first, block.run, speed))
         stalled = self._stall.update(first / self._rate, self._last_speed, self._exchange.model.synchronous_speed)
         if stalled and not self._stalled:
             self.get_logger().warning(self._stall_text())
         self._stalled = stalled
+
+    def _publish_samples(self, currents: list[streams.Batch], speeds: list[streams.Batch]) -> None:
+        for batch in currents:
+            self._current_pub.publish(streams.stator_current(batch.parts[0], self._current_rate, batch.first_sample,
+                                                             batch.run))
+        for batch in speeds:
+            self._speed_pub.publish(streams.rotor_speed(batch.parts[0], self._rate / self._speed_every,
+                                                        batch.first_sample, batch.run))
 
     def _resend_if_unanswered(self) -> None:
         if self._sent is not None and time.monotonic() - self._last_sent > RESEND_AFTER:
@@ -286,6 +296,7 @@ class MotorNode(Node):
             self._diagnostics.publish(OK, "running", values)
 
     def destroy_node(self):
+        self._publish_samples(self._current_batcher.flush(), self._speed_batcher.flush())
         self.get_logger().info(f"simulated {self._simulated_time:.3f} s; model compute {self._compute_seconds:.3f} "
                                f"s of {time.monotonic() - self._wall_start:.3f} s wall; {self._resends} blocks "
                                "resent")
