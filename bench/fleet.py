@@ -3,8 +3,14 @@ workers, each cluster warmed up first (one run per worker: the numba kernels loa
 imported), into fresh output directories.
 
 Prints fleet_runs_per_second_1_worker, fleet_runs_per_second_2_workers, fleet_scaling (their ratio; 2 cores
-here) and fleet_peak_rss_mb_per_worker (the largest peak resident memory a worker reported).
+here) and fleet_peak_rss_mb_per_worker (the largest peak resident memory a worker reported). Then
+machine_scaling: what two processes of pure computation get done beside each other against one alone (the
+median of three tries, before and after the sweeps, the mean of the two), about the most any pool of two workers
+could scale on this machine at the time: a shared VM's two cores do not always give two cores' work.
 """
+import statistics
+import subprocess
+import sys
 import tempfile
 import time
 from pathlib import Path
@@ -26,7 +32,23 @@ def specs(directory: Path, seeds: str):
     return read_sweep(path)
 
 
+BUSY = "import time\nt = time.perf_counter()\nx = 0\nfor i in range(10_000_000): x += i\nprint(time.perf_counter() - t)"
+
+
+def busy_seconds(processes: int) -> float:
+    """The slowest wall time of ``processes`` copies of the same pure-Python loop started together [s]."""
+    started = [subprocess.Popen([sys.executable, "-c", BUSY], stdout=subprocess.PIPE, text=True)
+               for _ in range(processes)]
+    return max(float(p.communicate()[0]) for p in started)
+
+
+def machine_scaling() -> float:
+    """Work per second of two busy processes side by side over that of one: 2.0 on two free cores."""
+    return statistics.median(2 * busy_seconds(1) / busy_seconds(2) for _ in range(3))
+
+
 def main():
+    before = machine_scaling()
     with tempfile.TemporaryDirectory() as scratch:
         scratch = Path(scratch)
         timed = specs(scratch, "1, 2")  # 8 runs
@@ -42,6 +64,7 @@ def main():
     print(f"fleet_runs_per_second_2_workers: {rates[2]:.3f}")
     print(f"fleet_scaling: {rates[2] / rates[1]:.2f}")
     print(f"fleet_peak_rss_mb_per_worker: {rss:.0f}")
+    print(f"machine_scaling: {(before + machine_scaling()) / 2:.2f}")
 
 
 if __name__ == "__main__":
