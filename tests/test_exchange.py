@@ -4,8 +4,8 @@ import pytest
 
 from drivetrain_model.cosimulation import Cosimulation
 from drivetrain_model.drivetrain import GearPair
-from drivetrain_model.exchange import (ADOPT_AFTER, MAX_TORQUE_RATIO, ExchangeError, GearExchange, MotorExchange,
-                                      ShaftAnswer)
+from drivetrain_model.exchange import (ADOPT_AFTER, MAX_SPEED_RATIO, MAX_TORQUE_RATIO, ExchangeError, GearExchange,
+                                      MotorExchange, ShaftAnswer)
 from drivetrain_model.faults import Fault
 from drivetrain_model.induction_motor import MotorModel, ShaftMeasurement
 from drivetrain_model.parameters import (CurrentSensorParameters, DrivetrainConfig, LoadFluctuation, SensorParameters,
@@ -532,3 +532,20 @@ def test_the_motor_hands_over_a_block_s_torque_before_its_current_probes_are_sam
         np.testing.assert_array_equal(block.torque, same.torque)
         np.testing.assert_array_equal(block.currents, same.currents)
     assert motor.on_answer(answer, ready=lambda *_: handed.append("again")) is None and len(handed) == 2
+
+
+def test_an_answer_no_gear_pair_gives_is_refused_and_the_run_goes_on_unharmed():
+    # a stray answer of 1e12 N m to the block in flight would make the motor's speed prediction NaN for good
+    motor, reference = motor_exchange(), motor_exchange()
+    motor.start(), reference.start()
+    top_speed = MAX_SPEED_RATIO * 2 * np.pi * CONFIG.inverter.max_frequency / CONFIG.motor.pole_pairs
+    top_torque = MAX_TORQUE_RATIO * CONFIG.motor.rated_torque
+    for stray in (ShaftMeasurement(0.0, 1e12), ShaftMeasurement(-1.01 * top_speed, 0.0),
+                  ShaftMeasurement(1.01 * top_speed, 1.01 * top_torque)):
+        with pytest.raises(ExchangeError, match=r"^an answer to block 0 of .* rad/s and .* N m, beyond .* rad/s "
+                                                r"\(10 times the top synchronous speed\) or .* N m \(100 times the "
+                                                r"motor's rated torque\): no gear pair gives that$"):
+            motor.on_answer(ShaftAnswer(RUN, 0, B, stray))
+    assert motor.block == 0 and motor.unanswered is not None  # still waiting for the real answer
+    real = ShaftAnswer(RUN, 0, B, ShaftMeasurement(150.0, 200.0))
+    np.testing.assert_array_equal(motor.on_answer(real).torque, reference.on_answer(real).torque)

@@ -55,6 +55,11 @@ MAX_SIMULATED_SECONDS = 1e8  # [s] (three years) the longest run; its nanosecond
 # torque is 2-3 times its rated one and a direct-on-line start's transients stay under 10; a stray block of 1e12 N m
 # made the gear pair's state NaN for good, every later block with it
 MAX_TORQUE_RATIO = 100.0
+# [-] answers whose shaft speed is beyond this many times the top synchronous speed (the inverter's highest
+# frequency) are refused: the pinion shaft carries the rotor, which the supply never drives that fast; an answer's
+# mesh torque is held to MAX_TORQUE_RATIO like a torque block (a stray answer of 1e12 N m would make the motor's
+# speed prediction, and every later block, NaN)
+MAX_SPEED_RATIO = 10.0
 
 
 def decimated(first_step: int, values: np.ndarray, every: int) -> tuple[int, np.ndarray]:
@@ -159,10 +164,19 @@ class MotorExchange:
 
     def on_answer(self, answer: ShaftAnswer, ready: TorqueReady | None = None) -> TorqueBlock | None:
         """The next block if ``answer`` answers the block in flight; None for any other answer (a repeat, or
-        an answer to another run). ``ready(run, first_step, torque)`` gets the block's torque before the current
-        probes are sampled."""
+        an answer to another run); ExchangeError for an answer to it that no gear pair gives (the motor keeps
+        waiting: its resend brings the real answer again). ``ready(run, first_step, torque)`` gets the block's
+        torque before the current probes are sampled."""
         if self.unanswered is None or answer.run != self.run or answer.block != self.unanswered.index:
             return None
+        motor, inverter = self.model.motor, self.model.inverter
+        top_speed = MAX_SPEED_RATIO * 2.0 * np.pi * inverter.max_frequency / motor.pole_pairs
+        top_torque = MAX_TORQUE_RATIO * motor.rated_torque
+        if not (abs(answer.shaft.speed) <= top_speed and abs(answer.shaft.torque) <= top_torque):
+            raise ExchangeError(f"an answer to block {answer.block} of {answer.shaft.speed:.4g} rad/s and "
+                                f"{answer.shaft.torque:.4g} N m, beyond {top_speed:.4g} rad/s ({MAX_SPEED_RATIO:g} "
+                                f"times the top synchronous speed) or {top_torque:.4g} N m ({MAX_TORQUE_RATIO:g} "
+                                "times the motor's rated torque): no gear pair gives that")
         return self._compute(answer.shaft, ready)
 
     def _compute(self, shaft: ShaftMeasurement | None, ready: TorqueReady | None) -> TorqueBlock:

@@ -20,7 +20,7 @@ from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import JointState
 
 from drivetrain_interfaces.msg import WaveformBlock
-from drivetrain_model.exchange import MotorExchange, ShaftAnswer, TorqueBlock
+from drivetrain_model.exchange import ExchangeError, MotorExchange, ShaftAnswer, TorqueBlock
 from drivetrain_model.inverter import SupplyProfile
 from drivetrain_model.induction_motor import (STALL_AFTER, MotorModel, ShaftMeasurement, StallWatch,
                                               check_supply_frequency)
@@ -232,9 +232,13 @@ class MotorNode(Node):
             self._log_problem(f"ignoring malformed shaft speed block: {error}", kind=str(error).split(":")[0])
             return
         speed, torque = answer.samples[0]
-        block = self._timed(self._exchange.on_answer, ShaftAnswer(
-            answer.run_id, answer.first_sample_index, answer.first_sample_index + 1,
-            ShaftMeasurement(float(speed), float(torque))), self._torque_at_once)
+        try:
+            block = self._timed(self._exchange.on_answer, ShaftAnswer(
+                answer.run_id, answer.first_sample_index, answer.first_sample_index + 1,
+                ShaftMeasurement(float(speed), float(torque))), self._torque_at_once)
+        except ExchangeError as error:
+            self._log_problem(f"ignoring shaft speed block: {error}", kind="an answer no gear pair gives")
+            return
         if block is not None:
             if self._torque_sent_for != block.first_step:
                 self._sent = None  # the answered block's torque is no longer to be resent; the next is not out yet
