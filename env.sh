@@ -10,10 +10,10 @@ else
     # shellcheck disable=SC1091
     source "$_dt_root/ros2_ws/install/setup.bash"
     export RMW_IMPLEMENTATION="${RMW_IMPLEMENTATION:-rmw_fastrtps_cpp}"
-    # numpy's AVX-512 kernels round some float64 functions differently from its AVX2 ones and the runs with
-    # contact loss are chaotic: a last-bit difference in a stiffness table grows into a different run. With them
-    # off, the simulation gives the same samples on every x86-64 machine (the committed bags reproduce exactly;
-    # the model itself sums without BLAS, see docs/model_parameters.md).
+    # numpy's AVX-512 kernels (its SVML-based float64 functions among them) need not round as its AVX2 ones do,
+    # and the runs with contact loss are chaotic: a last-bit difference in a stiffness table grows into a
+    # different run. With them off, numpy computes alike on x86-64 machines with and without AVX-512, so that the
+    # committed bags reproduce on either (the model itself sums without BLAS; docs/model_parameters.md).
     export NPY_DISABLE_CPU_FEATURES="${NPY_DISABLE_CPU_FEATURES-X86_V4 AVX512_ICL AVX512_SPR}"
     # Compiled numba kernels are cached here so that a node does not recompile at every start.
     export NUMBA_CACHE_DIR="${NUMBA_CACHE_DIR:-$_dt_root/.numba_cache}"
