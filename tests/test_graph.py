@@ -158,6 +158,11 @@ def test_killing_the_motor_is_reported_and_a_restarted_motor_restarts_the_run():
         samples_before = g.collector.accel_samples_after()
         time.sleep(1.0)
         assert g.collector.accel_samples_after() == samples_before  # not advancing without torque
+        # every sample the gear pair simulated went out, those gathered for an unfinished message too
+        with g.collector.lock:
+            simulated = [int(v.value) for d in g.collector.diagnostics for s in d.status if "silent" in s.message
+                         for v in s.values if v.key == "next_sample_index"]
+            assert simulated and g.collector.accel[-1].next_sample_index == simulated[-1]
         blocks_before = len(g.collector.accel)
         g.motor = g.start_motor()
         restarted = g.collector.wait_for(

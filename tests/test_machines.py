@@ -113,6 +113,11 @@ def test_the_detector_reads_a_partial_description_file_with_the_paper_s_values_f
         read_nameplate(str(machine))
 
 
+def received(blocks) -> float:
+    """The simulated time [s] the samples of a stream's received messages span."""
+    return sum(b.samples.shape[0] for b in blocks) / blocks[0].sample_rate if blocks else 0.0
+
+
 @pytest.fixture(scope="module")
 def graph():
     """motor_node and gear_sim_node started with drivetrain:=small_50hz, as the launch file starts them."""
@@ -122,8 +127,9 @@ def graph():
     motor = start_node("motor_node", domain, drivetrain="small_50hz", real_time_factor=0.0)
     gear = start_node("gear_sim_node", domain, drivetrain="small_50hz")
     try:
-        # 1.5 s of both streams as received (a subscriber may join after the first blocks) past the 2 s supply ramp
-        assert collector.wait_for(lambda c: len(c.accel) > 300 and len(c.motor_speed) > 300 and
+        # 1.5 s of both streams as received (a subscriber may join after the first messages) past the 2 s supply
+        # ramp
+        assert collector.wait_for(lambda c: received(c.accel) > 1.5 and received(c.motor_speed) > 1.5 and
                                   c.accel_seconds() >= 4.5, 180), "no accelerometer data"
         with collector.lock:
             before = dict(accel=list(collector.accel), speed=list(collector.motor_speed))  # all at the rated 50 Hz
@@ -149,12 +155,13 @@ def test_the_gears_run_at_the_second_machine_s_mesh_frequency(graph):
     """300.5 Hz at the rated 12.02 Hz of the 8-pole motor on 50 Hz."""
     accel, speed = graph["before"]["accel"], graph["before"]["speed"]
     start = max(3.0, *(b[0].first_sample_index / b[0].sample_rate for b in (accel, speed)))  # settled
-    blocks = [b for b in accel if b.first_sample_index / b.sample_rate >= start][:200]  # 1 s
-    samples = np.concatenate([b.samples[:, 1] for b in blocks])
+    blocks = [b for b in accel if b.first_sample_index / b.sample_rate >= start]
+    rate = blocks[0].sample_rate
+    samples = np.concatenate([b.samples[:, 1] for b in blocks])[:int(rate)]  # 1 s
+    assert samples.size == int(rate)
     window = np.hanning(samples.size)
     spectrum = np.abs(np.fft.rfft((samples - samples.mean()) * window))
-    freqs = np.fft.rfftfreq(samples.size, 1.0 / blocks[0].sample_rate)
-    assert len(blocks) == 200
+    freqs = np.fft.rfftfreq(samples.size, 1.0 / rate)
     speed = np.concatenate([b.samples[:, 0] for b in speed
                             if start <= b.first_sample_index / b.sample_rate < start + 1.0])
     mesh = SMALL.drivetrain.pair.pinion.teeth * speed.mean() / (2 * math.pi)

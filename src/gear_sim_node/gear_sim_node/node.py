@@ -52,6 +52,9 @@ description simulated (gear/drivetrain, latched)."""
 SILENCE_ERROR_AFTER = 2.0  # [s] wall time without a torque block before the gear node reports its peer lost
 NOTICE_HOLD = 10.0  # [s] wall time a restart or a refused block stays in the diagnostics
 STARTING = 1.0  # [s] of simulated time: silence before a run got this far is a WARN, after it an ERROR
+# [s] wall time without a torque block after which the samples gathered for the next message go out as they are:
+# a recorder then has every sample the gear pair simulated before its motor stopped or paused
+HOLD_AT_MOST = 0.5
 FAULT_TYPES = ", ".join(t.value for t in FaultType)
 
 
@@ -286,6 +289,8 @@ class GearSimNode(Node):
             return
         now = time.monotonic()
         silent = now - self._last_torque_wall
+        if silent > HOLD_AT_MOST:
+            self._publish_samples(self._batcher.flush())
         recent = self._event is not None and now - self._event[1] < NOTICE_HOLD
         if silent > SILENCE_ERROR_AFTER:
             # blocks still coming, and refused, is not the same trouble as no blocks at all

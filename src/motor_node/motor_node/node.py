@@ -52,6 +52,9 @@ WAITING_ERROR_AFTER = 10.0  # [s] ... and before an error: the gear node is lost
 # default in Fast DDS); with one block in flight no later sample reveals the gap. The motor sends the same
 # block again when the answer is this late; the gear side answers a repeat with the same answer.
 RESEND_AFTER = 0.2
+# [s] wall time waiting for an answer after which the current and speed samples gathered for the next message go
+# out as they are: a recorder then has every sample of the blocks the motor computed before its peer stopped
+HOLD_AT_MOST = 0.5
 
 
 class MotorNode(Node):
@@ -279,6 +282,8 @@ class MotorNode(Node):
 
     def _report(self) -> None:
         waiting = time.monotonic() - self._sent_at
+        if self._sent is not None and waiting > HOLD_AT_MOST:
+            self._publish_samples(self._current_batcher.flush(), self._speed_batcher.flush())
         values = {"simulated_time_s": self._simulated_time, "resent_blocks": self._resends,
                   "supply_frequency_hz": self._exchange.model.frequency, "rotor_speed_rad_s": self._last_speed,
                   "torque_n_m": self._last_torque, "model_compute_s": self._compute_seconds,
