@@ -46,6 +46,7 @@ def spin_until(node, predicate, timeout: float, step: float = 0.05) -> bool:
         return True
     finally:
         executor.remove_node(node)
+        executor.shutdown()  # while the node's context lives (see helpers/ros2param.py)
 
 
 def start_process(*args: str, **kwargs) -> subprocess.Popen:

@@ -65,8 +65,13 @@ class Ros2Param:
         future = client.call_async(request)
         executor = rclpy.executors.SingleThreadedExecutor(context=self.context)
         executor.add_node(self.node)
-        executor.spin_until_future_complete(future, timeout_sec=TIMEOUT)
-        executor.remove_node(self.node)
+        try:
+            executor.spin_until_future_complete(future, timeout_sec=TIMEOUT)
+        finally:
+            executor.remove_node(self.node)
+            # shut down while the context lives: left to the garbage collector, its finalizer meets a context
+            # already shut down and raises (rclpy's "cannot use Destroyable" at the end of the test session)
+            executor.shutdown()
         assert future.done() and future.result() is not None, f"no answer from {self.target}"
         return future.result()
 

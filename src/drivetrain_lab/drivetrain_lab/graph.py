@@ -175,5 +175,7 @@ class Collector:
         self._running = False
         self._thread.join(timeout=5)
         self.executor.remove_node(self.node)
+        # while the context lives: rclpy's executor finalizer raises once its context is shut down
+        self.executor.shutdown()
         self.node.destroy_node()
         rclpy.shutdown(context=self.context)
