@@ -101,6 +101,24 @@ def test_the_time_synchronous_average_keeps_the_shaft_synchronous_waveform_and_a
         time_synchronous_average(signal[:1000], RATE, FR, points)
 
 
+def test_a_slow_shaft_s_synchronous_average_is_the_same_wherever_its_window_starts():
+    # 12.02 Hz at 20 kHz: 1664 samples a turn against the average's 1200 points, and mesh harmonics on both sides
+    # of its Nyquist order 600 (small_50hz's): aliased, those above would fold onto those below with a phase that
+    # depends on the window's start angle
+    fr, points = 12.02, 1200
+    t = np.arange(int(RATE)) / RATE
+    orders = (400, 475, 550, 625, 650)
+
+    def average_from(start_angle):
+        angle = 2 * np.pi * fr * t + start_angle
+        synchronous = sum(np.cos(k * angle + 0.3 * k) for k in orders)
+        return time_synchronous_average(synchronous, RATE, fr, points)
+    from fault_detector_node.tooth_trend import aligned
+    first = average_from(0.0)
+    for start in (0.37, 1.9, 4.4):
+        assert np.corrcoef(aligned(average_from(start), first), first)[0, 1] > 0.999
+
+
 def test_the_shaft_frequency_is_estimated_from_the_mesh_harmonics():
     signal = tone(FM, 5.0) + tone(2 * FM, 3.0) + tone(3 * FM, 1.0)
     spectrum = amplitude_spectrum(signal, RATE, "hann")

@@ -46,6 +46,16 @@ def test_alignment_recovers_a_rotation_between_samples_and_a_load_s_gain(shift):
     assert np.max(np.abs(back - template)) < 1e-3 * np.max(np.abs(template))
 
 
+@pytest.mark.parametrize("shift", [0.5, 7.45, 100.55, -3.5])
+def test_alignment_finds_the_peak_of_an_average_whose_energy_lies_near_its_nyquist_order(shift):
+    # small_50hz's vibration lies at orders 400-550 of a 1200-point turn: its correlation swings from sample to
+    # sample, and at whole samples a lobe beside the peak can stand higher than the samples either side of it
+    angle = 2 * np.pi * np.arange(POINTS) / POINTS
+    template = sum(np.cos(order * angle + 0.1 * order) for order in range(375, 476, 25)) + 0.2 * mesh(POINTS)
+    back = aligned(rotated(template, shift), template)
+    assert np.corrcoef(back, template)[0, 1] > 0.999  # 0.56 on a neighbouring lobe
+
+
 def test_a_departure_on_one_tooth_stands_over_noise_spread_over_all():
     noise = np.random.default_rng(1).normal(size=POINTS)
     plain = departure(noise, ZP)
@@ -87,7 +97,7 @@ def test_a_crack_on_one_tooth_raises_the_trend_over_the_baseline_s_threshold_and
 def test_a_crack_under_the_short_horizon_s_healthy_spread_departs_over_the_long_one():
     pinion = mesh(POINTS) + 0.3 * shaft_pattern(POINTS, 6)
     wheel = 0.3 * shaft_pattern(PER_PITCH * ZW, 7)
-    short, long = HORIZONS
+    short, long = HORIZONS[0], HORIZONS[-1]
     assert learnable(3 * short - 1) == () and learnable(3 * long) == HORIZONS
     baseline = learn_tooth_baseline(healthy_averages(3 * long, 0.6, pinion, wheel, seed=5), ZP)
     assert [h for h, _ in baseline.thresholds] == list(HORIZONS)
@@ -131,7 +141,7 @@ def test_a_horizon_s_threshold_is_the_margin_over_its_worst_declared_span_agains
 
 def test_the_trend_reports_the_horizon_that_stands_highest_over_its_threshold():
     template = mesh(POINTS)
-    short, long = HORIZONS
+    short, long = HORIZONS[0], HORIZONS[-1]
     departing = template.copy()
     departing[3 * PER_PITCH:4 * PER_PITCH] *= 1.5
     strict_short = ToothTrend(ToothBaseline(tuple(template), ((short, 1e3), (long, 1.0)), 1), ZP)

@@ -22,6 +22,7 @@ import functools
 from dataclasses import dataclass, field, replace
 
 import numpy as np
+from scipy import signal
 
 from .spectrum import AmplitudeSpectrum, amplitude_spectrum
 
@@ -153,13 +154,33 @@ def estimate_shaft_frequency(spectrum: AmplitudeSpectrum, settings: AnalysisSett
     return float(np.dot(spectrum.frequencies[near], weights) / weights.sum() / (best * z))
 
 
+# The low-pass before a resampling to fewer points a revolution than the window has samples: it passes orders up to
+# ANGLE_PASSBAND of the resampled Nyquist order and stops those above that order by ANGLE_STOPBAND_DB
+ANGLE_PASSBAND = 0.8
+ANGLE_STOPBAND_DB = 60.0
+
+
 def angle_resampled(samples: np.ndarray, sample_rate: float, shaft_frequency: float, points: int) -> np.ndarray:
-    """The window's whole revolutions resampled at ``points`` equal angles per revolution of the pinion."""
+    """The window's whole revolutions resampled at ``points`` equal angles per revolution of the pinion.
+
+    Where a revolution holds more samples than ``points`` (a slow shaft), the orders above points / 2 are taken
+    out first: they would alias onto lower orders with a phase that depends on where the window starts in the
+    revolution, so that windows of the same steady vibration averaged differently."""
     revolutions = int(samples.shape[0] / sample_rate * shaft_frequency)
     if revolutions < 2:
         raise ValueError("the window holds fewer than two shaft revolutions: make it longer")
+    resampled_nyquist = 0.5 * points * shaft_frequency / (0.5 * sample_rate)  # [-] of the samples' Nyquist
+    if resampled_nyquist < 1.0:
+        samples = np.convolve(samples, angle_lowpass(resampled_nyquist), mode="same")
     t = np.arange(revolutions * points) / (points * shaft_frequency)
     return np.interp(t, np.arange(samples.shape[0]) / sample_rate, samples)
+
+
+def angle_lowpass(stop: float) -> np.ndarray:
+    """Linear-phase FIR taps (Kaiser window, an odd number: no delay with ``np.convolve(..., "same")``) passing up
+    to ANGLE_PASSBAND of ``stop`` and stopping from ``stop`` on (both as fractions of the Nyquist frequency)."""
+    numtaps, beta = signal.kaiserord(ANGLE_STOPBAND_DB, (1.0 - ANGLE_PASSBAND) * stop)
+    return signal.firwin(numtaps | 1, 0.5 * (1.0 + ANGLE_PASSBAND) * stop, window=("kaiser", beta))
 
 
 def time_synchronous_average(samples: np.ndarray, sample_rate: float, shaft_frequency: float,

@@ -26,17 +26,18 @@ from __future__ import annotations
 import math
 from collections import deque
 from dataclasses import dataclass, field
-from functools import cached_property, lru_cache
+from functools import cached_property
 
 import numpy as np
 
 from .labels import FaultLabel
 
 SEPARATION_ROUNDS = 4  # alternating averages over the two shafts (exact to 1e-4 of the wheel's part in 4)
-ALIGNMENT_UPSAMPLING = 8  # the alignment's grid: eighths of a sample within one of the peak, then interpolated
-# judged windows the departure is averaged over (1 s, half overlapping): 3 s for a crack the features miss, 20.5 s
-# for an early one under the healthy spread of a few seconds
-HORIZONS = (5, 40)
+ALIGNMENT_UPSAMPLING = 8  # the alignment's grid: eighths of a sample, then a parabola through the peak
+# judged windows the departure is averaged over (1 s, half overlapping), from 3 s for a crack the features miss to
+# 20.5 s for an early one under the healthy spread of a few seconds, each twice the one before: a crack's
+# departure grows with the windows averaged, so it is found within twice the windows it needs
+HORIZONS = (5, 10, 20, 40)
 OTHERS_PER_JUDGED = 2  # declared windows outside a judged span, per window in it, to learn a horizon's threshold
 SPAN = 2  # adjacent pitches a departure is summed over: a tooth is in mesh for about 1.6 pitches
 MARGIN = 1.3  # the threshold over the largest departure of the declared windows, each against the others
@@ -87,34 +88,26 @@ def wheel_sums(samples: np.ndarray, bins: int) -> np.ndarray:
 
 
 def aligned(average: np.ndarray, template: np.ndarray) -> np.ndarray:
-    """``average`` rotated onto ``template`` by the circular cross-correlation's peak (refined between samples)
-    and scaled to it by least squares."""
+    """``average`` rotated onto ``template`` by the circular cross-correlation's peak and scaled to it by least
+    squares. The peak is found on the correlation interpolated to 1/ALIGNMENT_UPSAMPLING of a sample (the
+    cross spectrum zero-padded) and refined by a parabola: an average whose energy lies near its Nyquist order has a
+    correlation that swings from one sample to the next, and its largest value at whole samples can lie on a lobe
+    beside the peak."""
     n = average.shape[0]
     spectrum = np.fft.rfft(average)
     cross = np.fft.rfft(template) * np.conj(spectrum)
-    peak = int(np.argmax(np.fft.irfft(cross, n)))
-    # the correlation between the samples either side of the peak, at 1/ALIGNMENT_UPSAMPLING of a sample
-    fractions, phases = fine_shifts(n)
-    k = np.arange(cross.shape[0])
-    correlation = (phases @ (cross * np.exp(2j * np.pi * peak * k / n))).real
-    shifts = peak + fractions
-    best = int(np.argmax(correlation[1:-1])) + 1
-    before, at, after = correlation[best - 1:best + 2]
+    if n % 2 == 0:
+        cross[-1] *= 0.5  # the Nyquist bin counts once in the full spectrum, twice in a zero-padded one
+    fine = ALIGNMENT_UPSAMPLING * n
+    correlation = np.fft.irfft(cross, fine)
+    best = int(np.argmax(correlation))
+    before, at, after = correlation[best - 1], correlation[best], correlation[(best + 1) % fine]
     curvature = before - 2 * at + after
-    shift = shifts[best] + (0.5 * (before - after) / curvature / ALIGNMENT_UPSAMPLING if curvature < 0 else 0.0)
+    shift = (best + (0.5 * (before - after) / curvature if curvature < 0 else 0.0)) / ALIGNMENT_UPSAMPLING
+    k = np.arange(spectrum.shape[0])
     rotated = np.fft.irfft(spectrum * np.exp(-2j * np.pi * k * shift / n), n)
     fit = float(rotated @ template)
     return rotated * float(template @ template) / fit if fit > 0 else rotated
-
-
-@lru_cache(maxsize=8)
-def fine_shifts(n: int) -> tuple[np.ndarray, np.ndarray]:
-    """The alignment's sub-sample shifts either side of a whole one (in samples), and the phases that turn a
-    one-sided cross spectrum of ``n`` points into the correlation at each (its bins counted as in the full one)."""
-    fractions = np.arange(-ALIGNMENT_UPSAMPLING, ALIGNMENT_UPSAMPLING + 1) / ALIGNMENT_UPSAMPLING
-    k = np.arange(n // 2 + 1)
-    weight = np.where((k == 0) | (2 * k == n), 1.0, 2.0)
-    return fractions, np.exp(2j * np.pi * np.outer(fractions, k) / n) * weight
 
 
 def span_energies(deviation: np.ndarray, pinion_teeth: int) -> np.ndarray:
