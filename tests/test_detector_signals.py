@@ -8,6 +8,7 @@ import pytest
 from fault_detector_node.analysis import (AnalysisSettings, analyse_window, estimate_shaft_frequency,
                                           fourth_moment_ratio, time_synchronous_average)
 from fault_detector_node.spectrum import amplitude_spectrum
+from fault_detector_node.tooth_trend import aligned
 
 RATE = 20000.0
 FR = 29.37  # [Hz] shaft, deliberately between spectrum bins
@@ -113,7 +114,6 @@ def test_a_slow_shaft_s_synchronous_average_is_the_same_wherever_its_window_star
         angle = 2 * np.pi * fr * t + start_angle
         synchronous = sum(np.cos(k * angle + 0.3 * k) for k in orders)
         return time_synchronous_average(synchronous, RATE, fr, points)
-    from fault_detector_node.tooth_trend import aligned
     first = average_from(0.0)
     for start in (0.37, 1.9, 4.4):
         assert np.corrcoef(aligned(average_from(start), first), first)[0, 1] > 0.999

@@ -20,7 +20,7 @@ from .classifier import DEFAULT_MODEL, FaultClassifier, ModelError
 from .labels import VerdictKind
 from .machine import read_nameplate
 from .monitor import SpeedHistory, StreamHistory, WindowMonitor, current_history, report_fields, view_fields
-from .tooth_trend import DECLARED_WINDOWS, HORIZONS
+from .tooth_trend import DECLARED_WINDOWS, HORIZONS, windows_to_learn
 
 DESCRIPTION = """fault_detector_node: sideband, time-synchronous-average and phase-portrait diagnostics of
 the gear accelerometer stream (gear/acceleration), with the shaft speed from motor/speed (estimated from the
@@ -70,9 +70,9 @@ class FaultDetectorNode(Node):
         baseline_windows = declare(self, "baseline_windows", 3, "Healthy windows that set the baseline at the "
                                    "start (0: no baseline)", low=0, high=100, read_only=True)
         healthy_windows = declare(self, "healthy_windows", DECLARED_WINDOWS, "Steady windows a declared-healthy "
-                                  "period lasts: the machine's own baseline is learned from them (each horizon of "
-                                  "the tooth trend needs three times its windows: "
-                                  f"{', '.join(str(3 * h) for h in HORIZONS)})", low=2, high=10000,
+                                  "period lasts: the machine's own baseline is learned from them (the tooth trend's "
+                                  f"horizons of {', '.join(map(str, HORIZONS))} windows need "
+                                  f"{', '.join(str(windows_to_learn(h)) for h in HORIZONS)})", low=2, high=10000,
                                   read_only=True)
         self._baseline_file = declare(self, "baseline_file", "", "JSON baseline of this machine: loaded at start "
                                       "if it exists, and where a learned baseline is saved", read_only=True)

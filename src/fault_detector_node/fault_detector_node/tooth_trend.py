@@ -220,15 +220,20 @@ class ToothBaseline:
         return cls(template, thresholds, windows, speed_terms, reference)
 
 
+def windows_to_learn(horizon: int) -> int:
+    """The declared windows a horizon's threshold needs: its own and OTHERS_PER_JUDGED times its length outside
+    them, to make their template."""
+    return (OTHERS_PER_JUDGED + 1) * horizon
+
+
 # The windows a declared-healthy period lasts unless the operator says otherwise: as many as every horizon needs
-# (``learnable``: 120 for the 40-window one, 60.5 s of 1 s windows half overlapping).
-DECLARED_WINDOWS = (OTHERS_PER_JUDGED + 1) * HORIZONS[-1]
+# (120 for the 40-window one, 60.5 s of 1 s windows half overlapping).
+DECLARED_WINDOWS = windows_to_learn(HORIZONS[-1])
 
 
 def learnable(declared: int) -> tuple[int, ...]:
-    """The horizons ``declared`` windows can set a threshold for: each needs OTHERS_PER_JUDGED times its length
-    outside the windows it judges, to make their template."""
-    return tuple(h for h in HORIZONS if declared >= (OTHERS_PER_JUDGED + 1) * h)
+    """The horizons ``declared`` windows can set a threshold for (``windows_to_learn``)."""
+    return tuple(h for h in HORIZONS if declared >= windows_to_learn(h))
 
 
 def speed_powers(relative_speeds, degree: int) -> np.ndarray:
@@ -245,7 +250,7 @@ def learn_tooth_baseline(averages: list[np.ndarray], pinion_teeth: int,
     what a later healthy window is judged by (an average that held the windows judged would flatter them)."""
     horizons = learnable(len(averages))
     if not horizons:
-        raise ValueError(f"the tooth average needs at least {(OTHERS_PER_JUDGED + 1) * HORIZONS[0]} declared "
+        raise ValueError(f"the tooth average needs at least {windows_to_learn(HORIZONS[0])} declared "
                          f"windows, got {len(averages)}")
     template = template_of(averages)
     onto_template = np.array([aligned(a, template) for a in averages])
