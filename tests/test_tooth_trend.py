@@ -8,7 +8,7 @@ from fault_detector_node.monitor import tooth_verdict
 from fault_detector_node.tooth_trend import (HORIZONS, MARGIN, SIGNATURE_PITCHES, SIGNATURE_POINTS, SPAN, Departure,
                                              ToothBaseline, ToothSignatures, ToothTrend, aligned, departure,
                                              learn_tooth_baseline, learnable, pinion_average, signature, similarity,
-                                             template_of)
+                                             speed_weights, template_of)
 from helpers.pinion import PER_PITCH, POINTS, ZP, ZW, mesh, shaft_pattern, tooth_departure, window
 
 FR = 29.6  # [Hz] the shaft frequency the windows are judged at
@@ -251,7 +251,7 @@ def test_declared_over_a_speed_sweep_the_healthy_average_follows_the_speed():
     declared = FR * (1 + 0.09 * np.sin(np.arange(60) / 4))  # +-9 %, a 60-50-60 Hz supply sweep
     averages = swept_averages(declared, 0.3, seed=13)
     baseline = learn_tooth_baseline(averages, ZP, list(declared))
-    assert len(baseline.speed_terms) == 2 and baseline.reference_speed == pytest.approx(np.mean(declared))
+    assert len(baseline.declared_averages) == 60 and baseline.declared_speeds == tuple(declared)
     assert ToothBaseline.from_dict(baseline.to_dict()) == baseline
     later = FR * (1 + rng.uniform(-0.09, 0.09, 30))
     healthy = ToothTrend(baseline, ZP)
@@ -261,7 +261,7 @@ def test_declared_over_a_speed_sweep_the_healthy_average_follows_the_speed():
     assert all(f.departs for f in found[HORIZONS[0]:])
     # one average for every speed: the sweep's own change hides the crack under a threshold it has to allow for
     flat = learn_tooth_baseline(averages, ZP)
-    assert flat.speed_terms == () and flat.thresholds[0][1] > 1.5 * baseline.thresholds[0][1]
+    assert flat.declared_averages == () and flat.thresholds[0][1] > 1.5 * baseline.thresholds[0][1]
     trend = ToothTrend(flat, ZP)
     assert not all(trend.add(a, fr).departs for a, fr in zip(swept_averages(later, 0.3, seed=15, cracked=True),
                                                                later))
@@ -270,17 +270,32 @@ def test_declared_over_a_speed_sweep_the_healthy_average_follows_the_speed():
 def test_declared_at_a_steady_speed_the_healthy_average_is_one():
     steady = FR * (1 + 0.01 * np.sin(np.arange(20)))  # slip under a fluctuating load: 1 %
     baseline = learn_tooth_baseline(swept_averages(steady, 0.3, seed=16), ZP, list(steady))
-    assert baseline.speed_terms == () and baseline.reference_speed == 0.0
+    assert baseline.declared_averages == () and baseline.declared_speeds == ()
     assert np.array_equal(ToothTrend(baseline, ZP).template_at(2 * FR), np.array(baseline.template))
 
 
-def test_damaged_speed_terms_are_refused():
-    baseline = ToothBaseline((1.0, 2.0, 3.0), ((5, 2.5),), 120, ((0.1, 0.2, 0.3),), 29.6)
-    for damaged in (dict(baseline.to_dict(), speed_terms=[[0.1, 0.2]]),
-                    dict(baseline.to_dict(), reference_speed=0.0),
-                    dict(baseline.to_dict(), speed_terms=[[0.1, float("nan"), 0.3]])):
-        with pytest.raises(ValueError, match="speed terms"):
+def test_the_healthy_average_at_a_speed_is_exact_for_one_that_changes_linearly_with_it():
+    speeds = FR * (1 + 0.08 * np.sin(np.arange(40) / 3))
+    shape, change = mesh(POINTS), shaft_pattern(POINTS, 3)
+    averages = tuple(tuple(shape + (f / FR - 1) * change) for f in speeds)
+    trend = ToothTrend(ToothBaseline(tuple(shape), ((5, 2.0),), 40, averages, tuple(speeds)), ZP)
+    for at in (FR, 1.03 * FR, speeds.min(), speeds.max()):  # inside the range and at its ends
+        assert np.allclose(trend.template_at(at), shape + (at / FR - 1) * change, atol=1e-9)
+    weights = speed_weights(FR, speeds, slice(0, 10))
+    assert np.all(weights[:10] == 0.0) and weights.sum() == pytest.approx(1.0)
+
+
+def test_damaged_declared_averages_are_refused():
+    baseline = ToothBaseline((1.0, 2.0, 3.0), ((5, 2.5),), 120, ((0.1, 0.2, 0.3), (0.2, 0.3, 0.4)), (29.6, 30.1))
+    assert ToothBaseline.from_dict(baseline.to_dict()) == baseline
+    for damaged in (dict(baseline.to_dict(), declared_averages=[[0.1, 0.2], [0.2, 0.3]]),
+                    dict(baseline.to_dict(), declared_speeds=[29.6, 0.0]),
+                    dict(baseline.to_dict(), declared_speeds=[29.6]),
+                    dict(baseline.to_dict(), declared_averages=[[0.1, float("nan"), 0.3], [0.2, 0.3, 0.4]])):
+        with pytest.raises(ValueError, match="declared averages"):
             ToothBaseline.from_dict(damaged)
-    old = baseline.to_dict()
-    del old["speed_terms"], old["reference_speed"]
-    assert ToothBaseline.from_dict(old).speed_terms == ()  # saved before the speed terms: one average
+    with pytest.raises(ValueError, match="polynomial terms"):
+        ToothBaseline.from_dict(dict(baseline.to_dict(), speed_terms=[[0.1, 0.2, 0.3]], reference_speed=29.6))
+    steady = baseline.to_dict()
+    del steady["declared_averages"], steady["declared_speeds"]
+    assert ToothBaseline.from_dict(steady).declared_averages == ()  # one average at any speed

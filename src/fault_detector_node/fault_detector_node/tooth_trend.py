@@ -46,9 +46,10 @@ MARGIN = 1.3  # the threshold over the largest departure of the declared windows
 SIGNATURE_PITCHES = SPAN + 6
 SIGNATURE_POINTS = 48  # per pitch
 # Declared windows whose shaft speeds span more than SPEED_SPAN of their mean learn how the healthy average changes
-# with speed, as a polynomial of SPEED_DEGREE in the relative speed
+# with speed: at any speed it is the declared windows' local-linear regression on the speed, weighted by a Gaussian
+# of SPEED_BANDWIDTH of their mean speed (a resonance's response changes over a few per cent of its frequency)
 SPEED_SPAN = 0.05
-SPEED_DEGREE = 2
+SPEED_BANDWIDTH = 0.005
 
 
 def pinion_average(angle_samples: np.ndarray, points: int, pinion_teeth: int, wheel_teeth: int) -> np.ndarray:
@@ -176,48 +177,48 @@ def template_of(averages: list[np.ndarray]) -> np.ndarray:
 class ToothBaseline:
     """This machine's healthy pinion average and, for each trend horizon it was learned for, the departure above
     which a tooth is taken to depart from it. Declared at speeds that differ (a supply sweep), the average changes
-    with speed (the structure's resonances ring over more of a turn at a higher speed): it is then the average at
-    ``reference_speed`` and its change with the relative speed x = f_r / reference - 1, one term per power of x
-    (``speed_terms``, from x^1 up)."""
+    with speed (the structure's resonances ring over more of a turn at a higher speed, and the mesh harmonics
+    sweep through them): the baseline then keeps the declared windows' averages (aligned onto ``template``) and
+    their shaft frequencies, and the average at a speed is their local regression there (``speed_weights``)."""
 
     template: tuple[float, ...]
     thresholds: tuple[tuple[int, float], ...]  # (horizon [windows], threshold [-]), shortest first
     windows: int
-    speed_terms: tuple[tuple[float, ...], ...] = ()
-    reference_speed: float = 0.0  # [Hz] the mean shaft frequency of the declared windows; 0 without speed terms
-
-    def terms(self) -> np.ndarray:
-        """The average and its speed terms as rows, from the power 0 up."""
-        return np.array((self.template,) + self.speed_terms)
+    declared_averages: tuple[tuple[float, ...], ...] = ()  # empty where the declared speed was steady
+    declared_speeds: tuple[float, ...] = ()  # [Hz] their shaft frequencies
 
     def to_dict(self) -> dict:
         return {"template": list(self.template), "thresholds": [list(t) for t in self.thresholds],
-                "windows": self.windows, "speed_terms": [list(t) for t in self.speed_terms],
-                "reference_speed": self.reference_speed}
+                "windows": self.windows, "declared_averages": [list(a) for a in self.declared_averages],
+                "declared_speeds": list(self.declared_speeds)}
 
     @classmethod
     def from_dict(cls, data: dict, points: int | None = None) -> "ToothBaseline":
-        """ValueError names what is wrong. A baseline saved without speed terms holds at any speed alike."""
+        """ValueError names what is wrong. A baseline saved without declared averages holds at any speed alike."""
+        if data.get("speed_terms"):
+            raise ValueError("the baseline's tooth average follows the speed by polynomial terms, which this "
+                             "detector does not read: declare the healthy period again")
         try:
             template = tuple(float(v) for v in data["template"])
             thresholds = tuple((int(h), float(t)) for h, t in data["thresholds"])
             windows = int(data["windows"])
-            speed_terms = tuple(tuple(float(v) for v in term) for term in data.get("speed_terms", ()))
-            reference = float(data.get("reference_speed", 0.0))
+            averages = tuple(tuple(float(v) for v in a) for a in data.get("declared_averages", ()))
+            speeds = tuple(float(v) for v in data.get("declared_speeds", ()))
         except (KeyError, TypeError, ValueError) as error:
             raise ValueError(f"the baseline's tooth average is incomplete or malformed ({type(error).__name__}: "
                              f"{error})") from None
         if not np.all(np.isfinite(template)) or not thresholds or not all(h >= 1 and t > 0 for h, t in thresholds):
             raise ValueError("the baseline's tooth average holds non-finite values, or no horizon with a positive "
                              "threshold")
-        if speed_terms and not (all(len(term) == len(template) for term in speed_terms) and
-                                np.all(np.isfinite(speed_terms)) and reference > 0):
-            raise ValueError("the baseline's tooth average's speed terms are not finite terms of its length at a "
-                             "positive reference speed")
+        if (averages or speeds) and not (len(averages) == len(speeds) >= 2 and
+                                         all(len(a) == len(template) for a in averages) and
+                                         np.all(np.isfinite(averages)) and all(f > 0 for f in speeds)):
+            raise ValueError("the baseline's declared averages are not finite averages of its length, one for each "
+                             "of at least two positive shaft frequencies")
         if points is not None and len(template) != points:
             raise ValueError(f"the baseline's tooth average has {len(template)} points a turn, this detector takes "
                              f"{points}: learn it again")
-        return cls(template, thresholds, windows, speed_terms, reference)
+        return cls(template, thresholds, windows, averages, speeds)
 
 
 def windows_to_learn(horizon: int) -> int:
@@ -236,18 +237,30 @@ def learnable(declared: int) -> tuple[int, ...]:
     return tuple(h for h in HORIZONS if declared >= windows_to_learn(h))
 
 
-def speed_powers(relative_speeds, degree: int) -> np.ndarray:
-    """The rows (1, x, ..., x^degree) of each relative speed x."""
-    return np.vander(np.atleast_1d(np.asarray(relative_speeds, dtype=float)), degree + 1, increasing=True)
+def speed_weights(at: float, speeds: np.ndarray, excluded: slice | None = None) -> np.ndarray:
+    """The weights of the windows at ``speeds`` [Hz] whose sum with their averages is the healthy average at
+    speed ``at`` [Hz]: a local-linear regression on the speed (exact for an average that changes linearly with it,
+    unbiased at the ends of the declared range), Gaussian weights of SPEED_BANDWIDTH of the mean speed; the
+    ``excluded`` windows weigh nothing."""
+    distance = (speeds - at) / (SPEED_BANDWIDTH * float(np.mean(speeds)))
+    kernel = np.exp(-0.5 * distance * distance)
+    if excluded is not None:
+        kernel[excluded] = 0.0
+    s0, s1, s2 = kernel.sum(), kernel @ distance, kernel @ (distance * distance)
+    determinant = s0 * s2 - s1 * s1
+    if not determinant > 1e-9 * s0 * s2:  # one speed only in reach: its windows' mean
+        return kernel / s0
+    return kernel * (s2 - s1 * distance) / determinant
 
 
 def learn_tooth_baseline(averages: list[np.ndarray], pinion_teeth: int,
                          shaft_frequencies: list[float] | None = None) -> ToothBaseline:
     """The baseline of the declared windows' pinion averages (in order), at the windows' ``shaft_frequencies``
-    [Hz]: with its change with speed (``SPEED_DEGREE``) where they span more than ``SPEED_SPAN`` of their mean.
-    The threshold of each horizon it can learn (``learnable``): MARGIN over the largest departure of any that
-    many consecutive declared windows from the average of all the others (at each window's speed), which is
-    what a later healthy window is judged by (an average that held the windows judged would flatter them)."""
+    [Hz]: one average, or where they span more than ``SPEED_SPAN`` of their mean, the averages themselves to
+    regress on the speed (``speed_weights``). The threshold of each horizon it can learn (``learnable``): MARGIN
+    over the largest departure of any that many consecutive declared windows from the average of all the others
+    (at each window's speed), which is what a later healthy window is judged by (an average that held the windows
+    judged would flatter them)."""
     horizons = learnable(len(averages))
     if not horizons:
         raise ValueError(f"the tooth average needs at least {windows_to_learn(HORIZONS[0])} declared "
@@ -257,20 +270,29 @@ def learn_tooth_baseline(averages: list[np.ndarray], pinion_teeth: int,
     speeds = np.asarray(shaft_frequencies if shaft_frequencies is not None else [], dtype=float)
     varied = speeds.shape[0] == len(averages) and np.all(speeds > 0) and \
         np.ptp(speeds) > SPEED_SPAN * float(np.mean(speeds))
-    reference = float(np.mean(speeds)) if varied else 0.0
-    powers = speed_powers(speeds / reference - 1 if varied else np.zeros(len(averages)), SPEED_DEGREE if varied else 0)
-    gram, moments = powers.T @ powers, powers.T @ onto_template
+    count = len(averages)
+    if varied:  # each judged window against the others' average at its speed
+        thresholds = []
+        for horizon in horizons:
+            worst = 0.0
+            for first in range(count - horizon + 1):
+                judged = slice(first, first + horizon)
+                others = np.array([speed_weights(f, speeds, judged) for f in speeds[judged]]) @ onto_template
+                worst = max(worst, departure((onto_template[judged] - others).mean(axis=0), pinion_teeth))
+            thresholds.append((horizon, MARGIN * worst))
+        return ToothBaseline(tuple(map(float, template)), tuple(thresholds), count,
+                             tuple(tuple(map(float, a)) for a in onto_template), tuple(map(float, speeds)))
+    ones = np.ones((count, 1))  # the least-squares mean, as a fit of one term
+    gram, moments = ones.T @ ones, ones.T @ onto_template
     thresholds = []
     for horizon in horizons:
         worst = 0.0
-        for first in range(len(averages) - horizon + 1):
-            judged, at = onto_template[first:first + horizon], powers[first:first + horizon]
-            others = np.linalg.solve(gram - at.T @ at, moments - at.T @ judged)  # the fit without the judged span
+        for first in range(count - horizon + 1):
+            judged, at = onto_template[first:first + horizon], ones[first:first + horizon]
+            others = np.linalg.solve(gram - at.T @ at, moments - at.T @ judged)  # the mean without the judged span
             worst = max(worst, departure((judged - at @ others).mean(axis=0), pinion_teeth))
         thresholds.append((horizon, MARGIN * worst))
-    terms = np.linalg.solve(gram, moments)
-    return ToothBaseline(tuple(map(float, terms[0])), tuple(thresholds), len(averages),
-                         tuple(tuple(map(float, term)) for term in terms[1:]), reference)
+    return ToothBaseline(tuple(map(float, np.linalg.solve(gram, moments)[0])), tuple(thresholds), count)
 
 
 @dataclass(frozen=True)
@@ -293,7 +315,9 @@ class ToothTrend:
 
     def __init__(self, baseline: ToothBaseline, pinion_teeth: int):
         self.baseline, self.pinion_teeth = baseline, pinion_teeth
-        self._terms = baseline.terms()
+        self._template = np.array(baseline.template)
+        self._averages = np.array(baseline.declared_averages)
+        self._speeds = np.array(baseline.declared_speeds)
         self._deviations: deque = deque(maxlen=max(h for h, _ in baseline.thresholds))
 
     def clear(self) -> None:
@@ -302,10 +326,9 @@ class ToothTrend:
 
     def template_at(self, shaft_frequency: float) -> np.ndarray:
         """The machine's healthy pinion average at ``shaft_frequency`` [Hz]."""
-        if self._terms.shape[0] == 1:
-            return self._terms[0]
-        x = shaft_frequency / self.baseline.reference_speed - 1
-        return (speed_powers(x, self._terms.shape[0] - 1) @ self._terms)[0]
+        if not self._speeds.shape[0]:
+            return self._template
+        return speed_weights(shaft_frequency, self._speeds) @ self._averages
 
     def add(self, average: np.ndarray, shaft_frequency: float) -> Departure:
         """Take one judged window's pinion average and shaft frequency [Hz]; returns the strongest departure. The
