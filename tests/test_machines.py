@@ -118,6 +118,11 @@ def received(blocks) -> float:
     return sum(b.samples.shape[0] for b in blocks) / blocks[0].sample_rate if blocks else 0.0
 
 
+def reached(blocks) -> float:
+    """The simulated time [s] a stream's received messages reach."""
+    return blocks[-1].next_sample_index / blocks[-1].sample_rate if blocks else 0.0
+
+
 @pytest.fixture(scope="module")
 def graph():
     """motor_node and gear_sim_node started with drivetrain:=small_50hz, as the launch file starts them."""
@@ -127,10 +132,10 @@ def graph():
     motor = start_node("motor_node", domain, drivetrain="small_50hz", real_time_factor=0.0)
     gear = start_node("gear_sim_node", domain, drivetrain="small_50hz")
     try:
-        # 1.5 s of both streams as received (a subscriber may join after the first messages) past the 2 s supply
-        # ramp
+        # 1.5 s of both streams as received (a subscriber may join after the first messages), each past 4.5 s, so
+        # past the 2 s supply ramp: the speed stream may arrive after the accelerometer blocks it covers
         assert collector.wait_for(lambda c: received(c.accel) > 1.5 and received(c.motor_speed) > 1.5 and
-                                  c.accel_seconds() >= 4.5, 180), "no accelerometer data"
+                                  min(reached(c.accel), reached(c.motor_speed)) >= 4.5, 180), "no accelerometer data"
         with collector.lock:
             before = dict(accel=list(collector.accel), speed=list(collector.motor_speed))  # all at the rated 50 Hz
         refused = set_parameters("/gear_sim_node", domain, load_noise_bandwidth=0.0)
