@@ -7,8 +7,8 @@ from fault_detector_node.labels import FaultLabel, VerdictKind
 from fault_detector_node.monitor import tooth_verdict
 from fault_detector_node.tooth_trend import (HORIZONS, MARGIN, SIGNATURE_PITCHES, SIGNATURE_POINTS, SPAN, Departure,
                                              ToothBaseline, ToothSignatures, ToothTrend, aligned, departure,
-                                             learn_tooth_baseline, learnable, pinion_average, signature, similarity,
-                                             speed_weights, template_of)
+                                             learn_tooth_baseline, learnable, order_weights, pinion_average,
+                                             signature, similarity, speed_weights, template_of, weighted)
 from helpers.pinion import PER_PITCH, POINTS, ZP, ZW, mesh, shaft_pattern, tooth_departure, window
 
 FR = 29.6  # [Hz] the shaft frequency the windows are judged at
@@ -132,9 +132,11 @@ def test_a_horizon_s_threshold_is_the_margin_over_its_worst_declared_span_agains
     template = template_of(averages)
     deviations = [aligned(a, template) for a in averages]
     assert np.allclose(baseline.template, np.mean(deviations, axis=0))
+    weights = order_weights(np.array(deviations) - np.mean(deviations, axis=0), ZP)
+    assert np.allclose(baseline.order_weights, weights)
     horizon = HORIZONS[0]
-    worst = max(departure(np.mean(deviations[i:i + horizon], axis=0)
-                          - np.mean(deviations[:i] + deviations[i + horizon:], axis=0), ZP)
+    worst = max(departure(weighted(np.mean(deviations[i:i + horizon], axis=0)
+                                   - np.mean(deviations[:i] + deviations[i + horizon:], axis=0), weights), ZP)
                 for i in range(len(averages) - horizon + 1))
     assert baseline.thresholds == ((horizon, pytest.approx(MARGIN * worst, rel=1e-9)),)
 
@@ -260,8 +262,9 @@ def test_declared_over_a_speed_sweep_the_healthy_average_follows_the_speed():
     found = [trend.add(a, fr) for a, fr in zip(swept_averages(later, 0.3, seed=15, cracked=True), later)]
     assert all(f.departs for f in found[HORIZONS[0]:])
     # one average for every speed: the sweep's own change hides the crack under a threshold it has to allow for
+    # (the order weights take part of that change out: 1.44 times the regression's threshold here)
     flat = learn_tooth_baseline(averages, ZP)
-    assert flat.declared_averages == () and flat.thresholds[0][1] > 1.5 * baseline.thresholds[0][1]
+    assert flat.declared_averages == () and flat.thresholds[0][1] > baseline.thresholds[0][1]
     trend = ToothTrend(flat, ZP)
     assert not all(trend.add(a, fr).departs for a, fr in zip(swept_averages(later, 0.3, seed=15, cracked=True),
                                                                later))
@@ -285,6 +288,20 @@ def test_the_healthy_average_at_a_speed_is_exact_for_one_that_changes_linearly_w
     assert np.all(weights[:10] == 0.0) and weights.sum() == pytest.approx(1.0)
 
 
+def test_order_weights_follow_the_healthy_spread_s_bands_and_stop_at_its_median():
+    rng = np.random.default_rng(21)
+    noise = rng.standard_normal((200, POINTS))
+    spectrum = np.fft.rfft(noise, axis=-1)
+    spectrum[:, 200:260] *= 10.0  # a resonance's band: 100 times the power
+    spectrum[:, 400:] *= 0.01  # orders the healthy windows hardly hold
+    weights = order_weights(np.fft.irfft(spectrum, POINTS, axis=-1), ZP)
+    assert np.sqrt(np.mean(weights ** 2)) == pytest.approx(1.0)
+    flat = np.median(weights[60:180])
+    assert weights[225:235].max() < 0.12 * flat  # a tenth, as the amplitude is ten times
+    assert np.allclose(weights[430:], flat, rtol=0.1)  # floored: not raised over the flat spread's
+    assert np.array_equal(weighted(noise[0], None), noise[0])
+
+
 def test_damaged_declared_averages_are_refused():
     baseline = ToothBaseline((1.0, 2.0, 3.0), ((5, 2.5),), 120, ((0.1, 0.2, 0.3), (0.2, 0.3, 0.4)), (29.6, 30.1))
     assert ToothBaseline.from_dict(baseline.to_dict()) == baseline
@@ -294,6 +311,9 @@ def test_damaged_declared_averages_are_refused():
                     dict(baseline.to_dict(), declared_averages=[[0.1, float("nan"), 0.3], [0.2, 0.3, 0.4]])):
         with pytest.raises(ValueError, match="declared averages"):
             ToothBaseline.from_dict(damaged)
+    for weights in ([1.0], [1.0, 0.0], [1.0, float("inf")]):
+        with pytest.raises(ValueError, match="order weights"):
+            ToothBaseline.from_dict(dict(baseline.to_dict(), order_weights=weights))
     with pytest.raises(ValueError, match="polynomial terms"):
         ToothBaseline.from_dict(dict(baseline.to_dict(), speed_terms=[[0.1, 0.2, 0.3]], reference_speed=29.6))
     steady = baseline.to_dict()

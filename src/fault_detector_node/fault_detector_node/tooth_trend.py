@@ -17,9 +17,11 @@ the rates are in docs/machine_evaluation.md):
   pinion's. Without that rule the two averages share it and do not converge.
 - The window's average is aligned to the baseline's to a fraction of a sample (a window starts at any shaft
   angle), and scaled to it (the load, and with it the vibration, changes).
-- The departure is averaged over the last judged windows, over each of ``HORIZONS``, and read as the largest
-  energy over ``SPAN`` adjacent pitches over the median such energy: noise lowers both alike, a crack raises
-  one. A crack that stands under the healthy spread of 5 windows stands over that of 40.
+- The departure is averaged over the last judged windows, over each of ``HORIZONS``, weighted order by order
+  against the machine's own healthy spread (``order_weights``: a resonance, a load's fluctuation or a sweep puts
+  its spread in a few bands of orders, a crack spreads over all of them), and read as the largest energy over
+  ``SPAN`` adjacent pitches over the median such energy: noise lowers both alike, a crack raises one. A crack
+  that stands under the healthy spread of 5 windows stands over that of 40.
 """
 from __future__ import annotations
 
@@ -50,6 +52,29 @@ SIGNATURE_POINTS = 48  # per pitch
 # of SPEED_BANDWIDTH of their mean speed (a resonance's response changes over a few per cent of its frequency)
 SPEED_SPAN = 0.05
 SPEED_BANDWIDTH = 0.005
+
+
+def order_weights(deviations: np.ndarray, pinion_teeth: int) -> np.ndarray:
+    """The weight of each order (the rfft bins of a turn) in a departure: the inverse root of the healthy
+    ``deviations``' mean power there (rows: declared windows, each less the healthy average at its speed),
+    smoothed over ``pinion_teeth`` orders either side (one mesh order: a weight follows a band, not one line) and
+    floored at its median (an order the healthy windows hardly hold is not raised over the others), scaled to an
+    rms of 1. Whitened so, a departure spread over many orders stands out of a spread held in a few."""
+    power = np.mean(np.abs(np.fft.rfft(deviations, axis=-1)) ** 2, axis=0)
+    half = min(pinion_teeth, power.shape[0] - 1)
+    smoothed = np.convolve(np.pad(power, half, mode="reflect"), np.full(2 * half + 1, 1.0 / (2 * half + 1)), "valid")
+    floored = np.maximum(smoothed, float(np.median(smoothed)))
+    if not floored.max() > 0:  # a silent machine: every order alike
+        return np.ones(power.shape[0])
+    weights = 1.0 / np.sqrt(floored)
+    return weights / np.sqrt(np.mean(weights ** 2))
+
+
+def weighted(deviation: np.ndarray, weights: np.ndarray | None) -> np.ndarray:
+    """``deviation`` (one turn along its last axis) with each order scaled by ``weights``; as it is without them."""
+    if weights is None:
+        return deviation
+    return np.fft.irfft(np.fft.rfft(deviation, axis=-1) * weights, deviation.shape[-1], axis=-1)
 
 
 def pinion_average(angle_samples: np.ndarray, points: int, pinion_teeth: int, wheel_teeth: int) -> np.ndarray:
@@ -179,18 +204,20 @@ class ToothBaseline:
     which a tooth is taken to depart from it. Declared at speeds that differ (a supply sweep), the average changes
     with speed (the structure's resonances ring over more of a turn at a higher speed, and the mesh harmonics
     sweep through them): the baseline then keeps the declared windows' averages (aligned onto ``template``) and
-    their shaft frequencies, and the average at a speed is their local regression there (``speed_weights``)."""
+    their shaft frequencies, and the average at a speed is their local regression there (``speed_weights``).
+    ``order_weights`` weigh a departure's orders (``order_weights()``); a baseline without them weighs all alike."""
 
     template: tuple[float, ...]
     thresholds: tuple[tuple[int, float], ...]  # (horizon [windows], threshold [-]), shortest first
     windows: int
     declared_averages: tuple[tuple[float, ...], ...] = ()  # empty where the declared speed was steady
     declared_speeds: tuple[float, ...] = ()  # [Hz] their shaft frequencies
+    order_weights: tuple[float, ...] = ()  # one per rfft bin of a turn
 
     def to_dict(self) -> dict:
         return {"template": list(self.template), "thresholds": [list(t) for t in self.thresholds],
                 "windows": self.windows, "declared_averages": [list(a) for a in self.declared_averages],
-                "declared_speeds": list(self.declared_speeds)}
+                "declared_speeds": list(self.declared_speeds), "order_weights": list(self.order_weights)}
 
     @classmethod
     def from_dict(cls, data: dict, points: int | None = None) -> "ToothBaseline":
@@ -204,6 +231,7 @@ class ToothBaseline:
             windows = int(data["windows"])
             averages = tuple(tuple(float(v) for v in a) for a in data.get("declared_averages", ()))
             speeds = tuple(float(v) for v in data.get("declared_speeds", ()))
+            weights = tuple(float(v) for v in data.get("order_weights", ()))
         except (KeyError, TypeError, ValueError) as error:
             raise ValueError(f"the baseline's tooth average is incomplete or malformed ({type(error).__name__}: "
                              f"{error})") from None
@@ -215,10 +243,14 @@ class ToothBaseline:
                                          np.all(np.isfinite(averages)) and all(f > 0 for f in speeds)):
             raise ValueError("the baseline's declared averages are not finite averages of its length, one for each "
                              "of at least two positive shaft frequencies")
+        if weights and not (len(weights) == len(template) // 2 + 1 and np.all(np.isfinite(weights)) and
+                            min(weights) > 0):
+            raise ValueError(f"the baseline's order weights are not {len(template) // 2 + 1} positive finite "
+                             "weights, one for each order of its average")
         if points is not None and len(template) != points:
             raise ValueError(f"the baseline's tooth average has {len(template)} points a turn, this detector takes "
                              f"{points}: learn it again")
-        return cls(template, thresholds, windows, averages, speeds)
+        return cls(template, thresholds, windows, averages, speeds, weights)
 
 
 def windows_to_learn(horizon: int) -> int:
@@ -257,10 +289,10 @@ def learn_tooth_baseline(averages: list[np.ndarray], pinion_teeth: int,
                          shaft_frequencies: list[float] | None = None) -> ToothBaseline:
     """The baseline of the declared windows' pinion averages (in order), at the windows' ``shaft_frequencies``
     [Hz]: one average, or where they span more than ``SPEED_SPAN`` of their mean, the averages themselves to
-    regress on the speed (``speed_weights``). The threshold of each horizon it can learn (``learnable``): MARGIN
-    over the largest departure of any that many consecutive declared windows from the average of all the others
-    (at each window's speed), which is what a later healthy window is judged by (an average that held the windows
-    judged would flatter them)."""
+    regress on the speed (``speed_weights``), and the order weights of their departures from it (``order_weights``).
+    The threshold of each horizon it can learn (``learnable``): MARGIN over the largest weighted departure of any
+    that many consecutive declared windows from the average of all the others (at each window's speed), which is
+    what a later healthy window is judged by (an average that held the windows judged would flatter them)."""
     horizons = learnable(len(averages))
     if not horizons:
         raise ValueError(f"the tooth average needs at least {windows_to_learn(HORIZONS[0])} declared "
@@ -271,6 +303,10 @@ def learn_tooth_baseline(averages: list[np.ndarray], pinion_teeth: int,
     varied = speeds.shape[0] == len(averages) and np.all(speeds > 0) and \
         np.ptp(speeds) > SPEED_SPAN * float(np.mean(speeds))
     count = len(averages)
+    fitted = np.array([speed_weights(f, speeds) for f in speeds]) @ onto_template if varied else \
+        onto_template.mean(axis=0)
+    weights = order_weights(onto_template - fitted, pinion_teeth)
+    kept = tuple(map(float, weights))
     if varied:  # each judged window against the others' average at its speed
         thresholds = []
         for horizon in horizons:
@@ -278,10 +314,11 @@ def learn_tooth_baseline(averages: list[np.ndarray], pinion_teeth: int,
             for first in range(count - horizon + 1):
                 judged = slice(first, first + horizon)
                 others = np.array([speed_weights(f, speeds, judged) for f in speeds[judged]]) @ onto_template
-                worst = max(worst, departure((onto_template[judged] - others).mean(axis=0), pinion_teeth))
+                worst = max(worst, departure(weighted((onto_template[judged] - others).mean(axis=0), weights),
+                                             pinion_teeth))
             thresholds.append((horizon, MARGIN * worst))
         return ToothBaseline(tuple(map(float, template)), tuple(thresholds), count,
-                             tuple(tuple(map(float, a)) for a in onto_template), tuple(map(float, speeds)))
+                             tuple(tuple(map(float, a)) for a in onto_template), tuple(map(float, speeds)), kept)
     ones = np.ones((count, 1))  # the least-squares mean, as a fit of one term
     gram, moments = ones.T @ ones, ones.T @ onto_template
     thresholds = []
@@ -290,9 +327,10 @@ def learn_tooth_baseline(averages: list[np.ndarray], pinion_teeth: int,
         for first in range(count - horizon + 1):
             judged, at = onto_template[first:first + horizon], ones[first:first + horizon]
             others = np.linalg.solve(gram - at.T @ at, moments - at.T @ judged)  # the mean without the judged span
-            worst = max(worst, departure((judged - at @ others).mean(axis=0), pinion_teeth))
+            worst = max(worst, departure(weighted((judged - at @ others).mean(axis=0), weights), pinion_teeth))
         thresholds.append((horizon, MARGIN * worst))
-    return ToothBaseline(tuple(map(float, np.linalg.solve(gram, moments)[0])), tuple(thresholds), count)
+    return ToothBaseline(tuple(map(float, np.linalg.solve(gram, moments)[0])), tuple(thresholds), count,
+                         order_weights=kept)
 
 
 @dataclass(frozen=True)
@@ -303,7 +341,8 @@ class Departure:
     threshold: float
     horizon: int  # [windows]
     windows: int  # the windows it was averaged over (fewer than the horizon only for the shortest)
-    deviation: np.ndarray = field(default=None, compare=False, repr=False)  # the average departure over them
+    # the average departure over them, unweighted: its shape is matched against the tooth signatures
+    deviation: np.ndarray = field(default=None, compare=False, repr=False)
 
     @property
     def departs(self) -> bool:
@@ -318,6 +357,7 @@ class ToothTrend:
         self._template = np.array(baseline.template)
         self._averages = np.array(baseline.declared_averages)
         self._speeds = np.array(baseline.declared_speeds)
+        self._weights = np.array(baseline.order_weights) if baseline.order_weights else None
         self._deviations: deque = deque(maxlen=max(h for h, _ in baseline.thresholds))
 
     def clear(self) -> None:
@@ -344,7 +384,8 @@ class ToothTrend:
                 break
             span = recent[-horizon:]
             mean = span.mean(axis=0)
-            found.append(Departure(departure(mean, self.pinion_teeth), threshold, horizon, span.shape[0], mean))
+            found.append(Departure(departure(weighted(mean, self._weights), self.pinion_teeth), threshold, horizon,
+                                   span.shape[0], mean))
         return max(found, key=lambda d: d.departure / d.threshold)
 
     @property
