@@ -6,7 +6,8 @@ the accelerometer, the 1 kHz speed and the 20 kHz stator current streams: each w
 speed stream, analysed and classified, its pinion turns searched for a tooth change, the tooth trend against a
 machine baseline (the baseline's template is a window's own average, which costs the same as a healthy one, with
 thresholds every window departs over, so that every window's departure is matched against the packaged tooth
-signatures, and order weights, which cost the same whatever they are), and the motor current's sidebands over the same span (on the first channel's monitor).
+signatures, and order weights, which cost the same whatever they are), and the motor current's sidebands over the
+same span (on the first channel's monitor).
 """
 import statistics
 import time
