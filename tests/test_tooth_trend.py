@@ -284,6 +284,8 @@ def test_the_healthy_average_at_a_speed_is_exact_for_one_that_changes_linearly_w
     trend = ToothTrend(ToothBaseline(tuple(shape), ((5, 2.0),), 40, averages, tuple(speeds)), ZP)
     for at in (FR, 1.03 * FR, speeds.min(), speeds.max()):  # inside the range and at its ends
         assert np.allclose(trend.template_at(at), shape + (at / FR - 1) * change, atol=1e-9)
+    for beyond, end in ((0.9 * speeds.min(), speeds.min()), (1.1 * speeds.max(), speeds.max())):
+        assert np.array_equal(trend.template_at(beyond), trend.template_at(end))  # held, not extrapolated
     weights = speed_weights(FR, speeds, slice(0, 10))
     assert np.all(weights[:10] == 0.0) and weights.sum() == pytest.approx(1.0)
 

@@ -365,10 +365,12 @@ class ToothTrend:
         self._deviations.clear()
 
     def template_at(self, shaft_frequency: float) -> np.ndarray:
-        """The machine's healthy pinion average at ``shaft_frequency`` [Hz]."""
+        """The machine's healthy pinion average at ``shaft_frequency`` [Hz]; beyond the declared speeds, the average
+        at the nearest end of their range (the regression does not extrapolate)."""
         if not self._speeds.shape[0]:
             return self._template
-        return speed_weights(shaft_frequency, self._speeds) @ self._averages
+        at = min(max(shaft_frequency, float(self._speeds.min())), float(self._speeds.max()))
+        return speed_weights(at, self._speeds) @ self._averages
 
     def add(self, average: np.ndarray, shaft_frequency: float) -> Departure:
         """Take one judged window's pinion average and shaft frequency [Hz]; returns the strongest departure. The
