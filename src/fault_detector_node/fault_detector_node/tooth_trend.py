@@ -303,32 +303,36 @@ def learn_tooth_baseline(averages: list[np.ndarray], pinion_teeth: int,
     varied = speeds.shape[0] == len(averages) and np.all(speeds > 0) and \
         np.ptp(speeds) > SPEED_SPAN * float(np.mean(speeds))
     count = len(averages)
-    fitted = np.array([speed_weights(f, speeds) for f in speeds]) @ onto_template if varied else \
-        onto_template.mean(axis=0)
+    if varied:
+        def regression(at: np.ndarray, excluded: slice | None = None) -> np.ndarray:
+            """The healthy average at each of the speeds ``at`` from the declared windows but ``excluded``."""
+            return np.array([speed_weights(f, speeds, excluded) for f in at]) @ onto_template
+
+        fitted = regression(speeds)
+
+        def others(judged: slice) -> np.ndarray:  # each judged window against the others' average at its speed
+            return regression(speeds[judged], judged)
+    else:
+        ones = np.ones((count, 1))  # the least-squares mean, as a fit of one term
+        gram, moments = ones.T @ ones, ones.T @ onto_template
+        fitted = onto_template.mean(axis=0)
+
+        def others(judged: slice) -> np.ndarray:  # the mean without the judged span
+            at = ones[judged]
+            return at @ np.linalg.solve(gram - at.T @ at, moments - at.T @ onto_template[judged])
     weights = order_weights(onto_template - fitted, pinion_teeth)
-    kept = tuple(map(float, weights))
-    if varied:  # each judged window against the others' average at its speed
-        thresholds = []
-        for horizon in horizons:
-            worst = 0.0
-            for first in range(count - horizon + 1):
-                judged = slice(first, first + horizon)
-                others = np.array([speed_weights(f, speeds, judged) for f in speeds[judged]]) @ onto_template
-                worst = max(worst, departure(weighted((onto_template[judged] - others).mean(axis=0), weights),
-                                             pinion_teeth))
-            thresholds.append((horizon, MARGIN * worst))
-        return ToothBaseline(tuple(map(float, template)), tuple(thresholds), count,
-                             tuple(tuple(map(float, a)) for a in onto_template), tuple(map(float, speeds)), kept)
-    ones = np.ones((count, 1))  # the least-squares mean, as a fit of one term
-    gram, moments = ones.T @ ones, ones.T @ onto_template
     thresholds = []
     for horizon in horizons:
         worst = 0.0
         for first in range(count - horizon + 1):
-            judged, at = onto_template[first:first + horizon], ones[first:first + horizon]
-            others = np.linalg.solve(gram - at.T @ at, moments - at.T @ judged)  # the mean without the judged span
-            worst = max(worst, departure(weighted((judged - at @ others).mean(axis=0), weights), pinion_teeth))
+            judged = slice(first, first + horizon)
+            deviation = (onto_template[judged] - others(judged)).mean(axis=0)
+            worst = max(worst, departure(weighted(deviation, weights), pinion_teeth))
         thresholds.append((horizon, MARGIN * worst))
+    kept = tuple(map(float, weights))
+    if varied:
+        return ToothBaseline(tuple(map(float, template)), tuple(thresholds), count,
+                             tuple(tuple(map(float, a)) for a in onto_template), tuple(map(float, speeds)), kept)
     return ToothBaseline(tuple(map(float, np.linalg.solve(gram, moments)[0])), tuple(thresholds), count,
                          order_weights=kept)
 
