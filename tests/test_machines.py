@@ -118,15 +118,11 @@ def received(blocks) -> float:
     return sum(b.samples.shape[0] for b in blocks) / blocks[0].sample_rate if blocks else 0.0
 
 
-def reached(blocks) -> float:
-    """The simulated time [s] a stream's received messages reach."""
-    return blocks[-1].next_sample_index / blocks[-1].sample_rate if blocks else 0.0
-
-
 @pytest.fixture(scope="module")
 def graph():
     """motor_node and gear_sim_node started with drivetrain:=small_50hz, as the launch file starts them."""
-    from drivetrain_lab.graph import Collector, fresh_domain, get_parameters, set_parameters, start_node, stop
+    from drivetrain_lab.graph import (Collector, fresh_domain, get_parameters, reached, set_parameters,
+                                      start_node, stop)
     domain = fresh_domain()
     collector = Collector(domain)
     motor = start_node("motor_node", domain, drivetrain="small_50hz", real_time_factor=0.0)

@@ -100,6 +100,11 @@ def get_parameters(node: str, names, domain: int | None = None) -> dict:
     return _parameter_tool(["--get", node, *names], domain)
 
 
+def reached(blocks: list) -> float:
+    """The simulated time [s] a stream's received blocks (in order) reach; 0 before the first."""
+    return blocks[-1].next_sample_index / blocks[-1].sample_rate if blocks else 0.0
+
+
 class Collector:
     """A node in its own context, spinning in a thread, keeping everything the graph publishes."""
 
@@ -169,7 +174,7 @@ class Collector:
 
     def accel_seconds(self) -> float:
         """Simulated time the accelerometer stream has reached [s]."""
-        return self.accel[-1].next_sample_index / self.accel[-1].sample_rate if self.accel else 0.0
+        return reached(self.accel)
 
     def close(self):
         self._running = False
