@@ -45,7 +45,7 @@ def test_a_description_file_is_described_and_a_bad_one_refused_in_one_line_with_
     assert figures["pinion_teeth"] == "23"
     assert float(figures["mesh_frequency"].split()[0]) == pytest.approx(
         23 * float(figures["pinion_shaft_frequency"].split()[0]), rel=1e-5)
-    presets = "paper, paper_realistic, small_50hz"
+    presets = "paper, paper_realistic, small_50hz, small_50hz_realistic"
     for args, said in [(("no_such_machine",), f"describe: no_such_machine: neither a preset ({presets}) nor a file"),
                        (("paper", "paper"), f"describe: one preset ({presets}) or one description file; got 2")]:
         done = describe(*args)

@@ -35,7 +35,29 @@ def test_fields_left_out_keep_their_defaults():
     assert described.drivetrain.pair == DrivetrainConfig().pair and parse("") == DrivetrainDescription()
 
 
+def test_a_description_based_on_another_keeps_its_values_for_the_fields_it_leaves_out(tmp_path):
+    small = load("small_50hz")
+    realistic = load("small_50hz_realistic")
+    assert realistic.drivetrain.pair == small.drivetrain.pair and realistic.drivetrain.motor == small.drivetrain.motor
+    assert realistic.cracks == small.cracks and realistic.drivetrain.inverter == small.drivetrain.inverter
+    assert realistic.drivetrain.errors.accuracy_grade == 6 and realistic.sensor.noise_std > 0
+    first = tmp_path / "first.yaml"
+    first.write_text("based_on: small_50hz_realistic\ndrivetrain:\n  motor:\n    friction: 0.002\n")
+    second = tmp_path / "second.yaml"
+    second.write_text(f"based_on: {first}\nsensor:\n  noise_std: 0.01\n")
+    described = load(str(second))
+    assert described.drivetrain.motor.friction == 0.002 and described.sensor.noise_std == 0.01
+    assert described.drivetrain.errors == realistic.drivetrain.errors
+    assert described.drivetrain.pair == small.drivetrain.pair
+    (tmp_path / "third.yaml").write_text("based_on: second.yaml\n")  # a file beside it, wherever the reader runs
+    assert load(str(tmp_path / "third.yaml")) == described
+
+
 @pytest.mark.parametrize("text, said", [
+    ("based_on: no_such_machine\n", "file: based_on: no_such_machine: neither a preset (paper, "),
+    ("based_on: [small_50hz]\n", "file: based_on: expected a preset's name or a file, got ['small_50hz']"),
+    ("based_on: small_50hz\ndrivetrain:\n  motor:\n    pole_pairs: four\n",
+     "file: drivetrain.motor.pole_pairs: expected a whole number, got 'four'"),
     ("drivetrain:\n  motor:\n    pole_paris: 3\n", "file: drivetrain.motor.pole_paris: no such field; "
                                                   "MotorParameters has stator_resistance"),
     ("drivetrain:\n  pair:\n    pinion:\n      teeth: 21.5\n",
@@ -61,8 +83,17 @@ def test_a_bad_description_is_refused_with_the_field_named(text, said):
     assert "\n" not in str(refusal.value)
 
 
+def test_a_description_based_on_itself_is_refused_with_the_chain(tmp_path):
+    first, second = tmp_path / "first.yaml", tmp_path / "second.yaml"
+    first.write_text(f"based_on: {second}\n")
+    second.write_text(f"based_on: {first}\n")
+    with pytest.raises(DescriptionError, match=rf"^{first}: based_on: {second}: based_on: {first} -> {second} -> "
+                                               rf"{first} does not end in a machine described without a base$"):
+        load(str(first))
+
+
 def test_an_unknown_name_is_neither_preset_nor_file(tmp_path):
-    presets = r"\(paper, paper_realistic, small_50hz\)"
+    presets = r"\(paper, paper_realistic, small_50hz, small_50hz_realistic\)"
     with pytest.raises(DescriptionError, match=rf"^no_such: neither a preset {presets} nor a file$"):
         load("no_such")
     path = tmp_path / "machine.yaml"

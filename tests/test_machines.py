@@ -98,6 +98,23 @@ def test_the_detector_reads_each_preset_s_nameplate_as_the_simulator_does(name):
                                              config.inverter.carrier_frequency, config.inverter.rated_frequency)
 
 
+def test_the_detector_reads_a_description_based_on_another_as_the_simulator_does(tmp_path):
+    machine = tmp_path / "machine.yaml"
+    machine.write_text("based_on: small_50hz_realistic\ndrivetrain:\n  inverter: {carrier_frequency: 4.0e3}\n")
+    config = load(str(machine)).drivetrain
+    assert read_nameplate(str(machine)) == Nameplate(25, 73, 4, 4000.0, 50.0)
+    assert config.inverter.carrier_frequency == 4000.0 and config.pair.pinion.teeth == 25
+    (tmp_path / "beside.yaml").write_text("based_on: machine.yaml\n")  # found beside it, wherever the reader runs
+    assert read_nameplate(str(tmp_path / "beside.yaml")) == read_nameplate(str(machine))
+    machine.write_text(f"based_on: {machine}\n")
+    with pytest.raises(ValueError, match=rf"^drivetrain {machine}: based_on: {machine} -> {machine} does not end"):
+        read_nameplate(str(machine))
+    machine.write_text("based_on: no_such_machine\n")
+    with pytest.raises(ValueError, match=rf"^drivetrain {machine}: based_on: drivetrain no_such_machine: neither a "
+                                         "preset"):
+        read_nameplate(str(machine))
+
+
 def test_the_detector_reads_a_partial_description_file_with_the_paper_s_values_for_the_rest(tmp_path):
     machine = tmp_path / "machine.yaml"
     machine.write_text("drivetrain:\n  motor: {pole_pairs: 3}\n  inverter:\n    carrier_frequency: 4.0e3\n")

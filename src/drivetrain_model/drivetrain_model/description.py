@@ -2,10 +2,10 @@
 each fault's crack geometry, in SI units, read into the frozen parameter dataclasses the models take.
 
 The file mirrors the dataclasses field for field (``docs/model_parameters.md`` says where each value comes
-from): a missing field keeps the paper machine's value (the dataclasses' defaults); an unknown one, a value of
-the wrong kind or one the dataclass refuses is an error that names the field (``DescriptionError``). Presets
-ship with the package (``presets/<name>.yaml``); ``paper`` is the paper's machine, value for value
-``DrivetrainConfig()``.
+from): a missing field keeps the value of the machine it is ``based_on`` (a preset or another file), or the paper
+machine's (the dataclasses' defaults); an unknown one, a value of the wrong kind or one the dataclass refuses is
+an error that names the field (``DescriptionError``). Presets ship with the package (``presets/<name>.yaml``);
+``paper`` is the paper's machine, value for value ``DrivetrainConfig()``.
 """
 from __future__ import annotations
 
@@ -114,14 +114,38 @@ def _yaml11_float(value):
     return value
 
 
-def parse(text: str, source: str = "description") -> DrivetrainDescription:
-    """The description in YAML ``text``; ``source`` names it in errors."""
+BASED_ON = "based_on"  # the top-level key naming the machine whose values the fields left out keep
+MAX_BASES = 8  # machines a description may stand on, one on another
+
+
+def parse(text: str, source: str = "description", _bases: tuple[str, ...] = (),
+          directory: Path | None = None) -> DrivetrainDescription:
+    """The description in YAML ``text``; ``source`` names it in errors. A ``based_on`` machine (a preset's name,
+    or a file's path, relative to ``directory``, the describing file's, or else the working directory) is read
+    first, with its own base before it."""
     try:
         data = yaml.safe_load(text)
     except yaml.YAMLError as error:
         raise DescriptionError(f"{source}: not YAML ({str(error).splitlines()[0]})") from None
+    data = {} if data is None else data
+    base = DrivetrainDescription()
+    if isinstance(data, dict) and BASED_ON in data:
+        data = dict(data)
+        name = data.pop(BASED_ON)
+        if not isinstance(name, str) or not name:
+            raise DescriptionError(f"{source}: {BASED_ON}: expected a preset's name or a file, got {name!r}")
+        chain = _bases + (source,)
+        if directory is not None and Path(name).suffix and not Path(name).is_absolute():
+            name = str(directory / name)
+        if name in chain or len(chain) > MAX_BASES:
+            raise DescriptionError(f"{source}: {BASED_ON}: {' -> '.join(chain + (name,))} does not end in a machine "
+                                   "described without a base")
+        try:
+            base = load(name, chain)
+        except DescriptionError as error:
+            raise DescriptionError(f"{source}: {BASED_ON}: {error}") from None
     try:
-        description = _build(DrivetrainDescription, {} if data is None else data, "", DrivetrainDescription())
+        description = _build(DrivetrainDescription, data, "", base)
         _check_cracks(description)
     except DescriptionError as error:
         raise DescriptionError(f"{source}: {str(error).lstrip('.')}") from None
@@ -143,14 +167,14 @@ def _check_cracks(description: DrivetrainDescription) -> None:
                                    f"tooth: {error}") from None
 
 
-def load(name_or_path: str) -> DrivetrainDescription:
+def load(name_or_path: str, _bases: tuple[str, ...] = ()) -> DrivetrainDescription:
     """A packaged preset by name (``paper``) or a description file by path."""
     path = Path(name_or_path)
     if not path.suffix and (PRESETS / f"{name_or_path}.yaml").exists():
         path = PRESETS / f"{name_or_path}.yaml"
     if not path.is_file():
         raise DescriptionError(f"{name_or_path}: neither a preset ({', '.join(preset_names())}) nor a file")
-    return parse(path.read_text(), str(name_or_path))
+    return parse(path.read_text(), str(name_or_path), _bases, path.parent)
 
 
 def preset_names() -> list[str]:

@@ -4,8 +4,9 @@ description file.
 A condition-monitoring system is configured with the kinematics of the machine it watches (both tooth counts, the
 motor's pole pairs, the inverter's carrier), not with its physics. The detector reads these few fields from the
 same description file (or packaged preset) the simulator nodes are started with, and nothing else of it: the
-file is the machine's data sheet, shared as a document, not code. Fields a file leaves out keep the paper
-machine's values, as for the simulator. Packaged presets are found in drivetrain_model's share directory.
+file is the machine's data sheet, shared as a document, not code. Fields a file leaves out keep the values of the
+machine it is ``based_on`` (a preset or another file), or the paper machine's, as for the simulator. Packaged
+presets are found in drivetrain_model's share directory.
 """
 from __future__ import annotations
 
@@ -21,6 +22,8 @@ from .analysis import AnalysisSettings
 PRESET_PACKAGE = "drivetrain_model"  # whose share/<package>/presets holds the packaged descriptions
 TSA_POINTS_PER_TOOTH = 48  # the time-synchronous average's samples per pinion pitch
 SHAFT_RANGE = (8.0 / 30.0, 40.0 / 30.0)  # [-] of the synchronous speed at the rated supply
+BASED_ON = "based_on"  # the description's key naming the machine whose values the fields left out keep
+MAX_BASES = 8  # machines a description may stand on, one on another
 
 
 @dataclass(frozen=True)
@@ -57,7 +60,7 @@ def preset_directory() -> Path | None:
         return None
 
 
-def read_nameplate(name_or_path: str) -> Nameplate:
+def read_nameplate(name_or_path: str, _bases: tuple[str, ...] = ()) -> Nameplate:
     """The nameplate of a packaged preset (by name) or of a description file; ValueError says why not."""
     path = Path(name_or_path)
     presets = preset_directory()
@@ -66,16 +69,32 @@ def read_nameplate(name_or_path: str) -> Nameplate:
     if not path.is_file():
         known = ", ".join(sorted(p.stem for p in presets.glob("*.yaml"))) if presets else "none installed"
         raise ValueError(f"drivetrain {name_or_path}: neither a preset ({known}) nor a file")
-    return nameplate_of(path.read_text(), f"drivetrain {name_or_path}")
+    return nameplate_of(path.read_text(), f"drivetrain {name_or_path}", _bases + (name_or_path,), path.parent)
 
 
-def nameplate_of(text: str, source: str = "drivetrain description") -> Nameplate:
+def nameplate_of(text: str, source: str = "drivetrain description", _bases: tuple[str, ...] = (),
+                 directory: Path | None = None) -> Nameplate:
     """The nameplate in a description's YAML ``text`` (a file's, or the one a bag holds); ``source`` names it in
-    errors."""
+    errors. A ``based_on`` file is found relative to ``directory`` (the describing file's), or else the working
+    directory."""
     try:
         data = yaml.safe_load(text)
     except yaml.YAMLError as error:
         raise ValueError(f"{source}: not YAML ({str(error).splitlines()[0]})") from None
+    base = Nameplate()
+    if isinstance(data, dict) and BASED_ON in data:
+        name = data[BASED_ON]
+        if not isinstance(name, str) or not name:
+            raise ValueError(f"{source}: {BASED_ON}: expected a preset's name or a file, got {name!r}")
+        if directory is not None and Path(name).suffix and not Path(name).is_absolute():
+            name = str(directory / name)
+        if name in _bases or len(_bases) > MAX_BASES:
+            raise ValueError(f"{source}: {BASED_ON}: {' -> '.join(_bases + (name,))} does not end in a machine "
+                             "described without a base")
+        try:
+            base = read_nameplate(name, _bases)
+        except ValueError as error:
+            raise ValueError(f"{source}: {BASED_ON}: {error}") from None
     values = {}
     for name, keys in FIELDS.items():
         node = data
@@ -92,4 +111,4 @@ def nameplate_of(text: str, source: str = "drivetrain description") -> Nameplate
         if isinstance(node, bool) or not isinstance(node, (int, float)) or (kind is int and node != int(node)):
             raise ValueError(f"{source}: {'.'.join(keys)}: expected a number, got {node!r}")
         values[name] = kind(node)
-    return Nameplate(**values)
+    return dataclasses.replace(base, **values)
