@@ -21,7 +21,8 @@ from fault_detector_node.replay import change_fraction, replay
 
 BAGS = sorted(p for p in (Path(__file__).resolve().parents[1] / "bags").iterdir() if p.is_dir())
 REPLAY = executable("fault_detector_node", "replay_bag")
-OTHER_MACHINES = ("paper_realistic", "small_50hz")  # a bag of one is named <preset>_<fault label>
+# a bag of one is named <preset>_<fault label>; the longer of two names that start alike first
+OTHER_MACHINES = ("paper_realistic", "small_50hz_realistic", "small_50hz")
 PAPER_BAGS = [b for b in BAGS if not b.name.startswith(OTHER_MACHINES)]
 
 
@@ -36,7 +37,8 @@ def test_the_committed_bags_are_the_issue_s_set_and_small():
     assert {"healthy", "root_fracture_4", "flank_fracture_2", "flank_fracture_4", "interior_fatigue_1",
             "interior_fatigue_2"} <= names and any(n.startswith("runtime_change") for n in names)
     assert {"paper_realistic_healthy", "paper_realistic_root_fracture_4", "paper_realistic_flank_fracture_4",
-            "paper_realistic_interior_fatigue_2", "small_50hz_healthy", "small_50hz_root_fracture_4"} <= names
+            "paper_realistic_interior_fatigue_2", "small_50hz_healthy", "small_50hz_root_fracture_4",
+            "small_50hz_realistic_healthy", "small_50hz_realistic_root_fracture_4"} <= names
     assert sum(f.stat().st_size for bag in BAGS for f in bag.iterdir()) < 40 * 2**20
     for bag in BAGS:
         assert sum(f.stat().st_size for f in bag.iterdir()) < 5 * 2**20, bag

@@ -41,6 +41,8 @@ BAGS = {  # name: (drivetrain, fault at start, runtime change (at simulated s, f
     "paper_realistic_interior_fatigue_2": ("paper_realistic", ("interior_fatigue", 2), None, 6.5),
     "small_50hz_healthy": ("small_50hz", ("healthy", 0), None, 6.5),
     "small_50hz_root_fracture_4": ("small_50hz", ("root_fracture", 4), None, 6.5),
+    "small_50hz_realistic_healthy": ("small_50hz_realistic", ("healthy", 0), None, 6.5),
+    "small_50hz_realistic_root_fracture_4": ("small_50hz_realistic", ("root_fracture", 4), None, 6.5),
 }
 
 
