@@ -662,7 +662,8 @@ def test_the_speed_misfit_refuses_past_each_threshold_and_says_by_how_much():
     cases = {"best_db": (COMB_OVER_FLOOR_DB - 0.5, f"no mesh harmonic of the speed stream's {FR:.2f} Hz stands "
                                                    "over the spectrum (6 dB)"),
              "over_halfway_db": (COMB_OVER_HALFWAY_DB - 0.5, "halfway between its mesh harmonics are as strong (10 "
-                                                             "dB under them), as at twice the true speed"),
+                                                             "dB under them, 11 dB expected), as at twice the true "
+                                                             "speed"),
              "odd_db": (ODD_COMB_DB - 0.5, "its odd mesh harmonics are empty (-16 dB), as at half the true speed"),
              "offset": (0.006, "the mesh harmonics sit 0.60 % away from it")}
     for field_name, (value, said) in cases.items():
@@ -670,6 +671,17 @@ def test_the_speed_misfit_refuses_past_each_threshold_and_says_by_how_much():
         assert said in misfit, (field_name, misfit)
     # where the lines resolve no better than two bins, those two bins are the limit
     assert speed_misfit(with_fields(at_limits, offset=0.004, resolved=0.0021), FR) == ""
+    # a machine's own halfway contrast holds in its place, and none is held while a healthy period is declared
+    weak = with_fields(at_limits, over_halfway_db=4.0)
+    assert speed_misfit(weak, FR, 3.5) == "" and speed_misfit(weak, FR, -math.inf) == ""
+    assert "(4 dB under them, 5 dB expected)" in speed_misfit(weak, FR, 5.0)
+
+
+def test_a_machine_s_own_halfway_contrast_is_its_declared_windows_lowest_less_a_margin_under_the_default():
+    from fault_detector_node.monitor import COMB_OVER_HALFWAY_DB, HALFWAY_MARGIN_DB, declared_halfway
+    assert declared_halfway([7.0, 5.0, math.nan, 9.0]) == 5.0 - HALFWAY_MARGIN_DB
+    assert declared_halfway([COMB_OVER_HALFWAY_DB + HALFWAY_MARGIN_DB, 30.0]) is None  # the default holds
+    assert declared_halfway([math.nan]) is None and declared_halfway([]) is None
 
 
 @pytest.mark.parametrize("f0, rise", [(20.0, 8.0), (28.0, -8.0)])  # [Hz], [Hz/s]: 40 % faster, 29 % slower

@@ -48,6 +48,28 @@ def test_a_machine_outside_the_calibrated_speeds_is_judged_at_the_speeds_its_bas
     assert judged and all(r["verdict"] == VerdictKind.HEALTHY.value for r in judged)
 
 
+def test_a_machine_whose_resonance_fills_the_halfway_lines_is_judged_once_declared_healthy(tmp_path):
+    """small_50hz_realistic's 3400 Hz housing mode lies between two mesh harmonics and lifts the lines halfway
+    between them to within a few dB of the harmonics, as a speed stream at twice the truth would: the default
+    check refuses its true speed. Declared healthy, the machine is held to its own halfway contrast."""
+    from fault_detector_node.monitor import COMB_OVER_HALFWAY_DB
+    bag = str(BAGS / "small_50hz_realistic_healthy")
+    refused = replay(bag).reports
+    assert refused and all("halfway between its mesh harmonics are as strong" in r["summary"] for r in refused)
+    own = replay(bag, declare_healthy=3)
+    assert own.baseline.features.comb_over_halfway_db < COMB_OVER_HALFWAY_DB
+    judged = [r for r in own.reports if r["verdict"] != VerdictKind.NO_DATA.value]
+    assert len(judged) == len(own.reports) - 3 and all(r["verdict"] == VerdictKind.HEALTHY.value for r in judged)
+    path = tmp_path / "baseline.json"
+    own.baseline.save(str(path))
+    assert MachineBaseline.load(str(path)) == own.baseline
+    data = json.loads(path.read_text())
+    data["features"]["comb_over_halfway_db"] = "loud"
+    path.write_text(json.dumps(data))
+    with pytest.raises(ValueError, match="features are incomplete or malformed"):
+        MachineBaseline.load(str(path))
+
+
 def test_the_baseline_file_round_trips_and_a_damaged_one_is_refused_with_the_reason(tmp_path):
     learned = replay(str(BAGS / "healthy"), declare_healthy=3).baseline
     path = tmp_path / "baseline.json"

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import bisect
 import dataclasses
+import math
 from dataclasses import dataclass
 from typing import Optional
 
@@ -150,15 +151,25 @@ COMB_OVER_HALFWAY_DB = 11.0
 ODD_COMB_DB = -15.0
 COMB_OFFSET = 0.0025
 OFFSET_BINS = 2.0  # nor further than two spectral bins at the highest harmonic that counts (what a line resolves)
+# The halfway contrast is the machine's as much as the speed's: a housing resonance between two mesh harmonics
+# raises the sidebands' floor halfway between them. On small_50hz_realistic (seed 1) the true speed gives 3.8-11.4
+# dB (median 7.1) in 199 windows, twice it up to 5.2 dB, while paper_realistic at twice the speed reaches 19 dB;
+# no one threshold tells the two apart on every machine (docs/robustness.md). So the operator's declaration of a
+# healthy period vouches for the speed stream's fit too: the declared windows are not held to the contrast, and
+# afterwards the machine's own threshold is its declared windows' lowest contrast less HALFWAY_MARGIN_DB, where
+# that is under COMB_OVER_HALFWAY_DB.
+HALFWAY_MARGIN_DB = 3.0
 
 
-def speed_misfit(fit: SpeedFit, fr: float) -> str:
-    """Why the speed stream's shaft frequency ``fr`` does not fit the window's mesh comb; "" when it does."""
+def speed_misfit(fit: SpeedFit, fr: float, over_halfway_db: float = COMB_OVER_HALFWAY_DB) -> str:
+    """Why the speed stream's shaft frequency ``fr`` does not fit the window's mesh comb; "" when it does. The mesh
+    harmonics are held to stand ``over_halfway_db`` over the lines halfway between them (-inf: not held)."""
     if fit.best_db < COMB_OVER_FLOOR_DB:
         return f"no mesh harmonic of the speed stream's {fr:.2f} Hz stands over the spectrum ({fit.best_db:.0f} dB)"
-    if fit.over_halfway_db < COMB_OVER_HALFWAY_DB:
+    if fit.over_halfway_db < over_halfway_db:
         return (f"the speed stream's {fr:.2f} Hz does not fit the signal: the lines halfway between its mesh "
-                f"harmonics are as strong ({fit.over_halfway_db:.0f} dB under them), as at twice the true speed")
+                f"harmonics are as strong ({fit.over_halfway_db:.0f} dB under them, {over_halfway_db:.0f} dB "
+                "expected), as at twice the true speed")
     if fit.odd_db < ODD_COMB_DB:
         return (f"the speed stream's {fr:.2f} Hz does not fit the signal: its odd mesh harmonics are empty "
                 f"({fit.odd_db:.0f} dB), as at half the true speed")
@@ -166,6 +177,16 @@ def speed_misfit(fit: SpeedFit, fr: float) -> str:
         return (f"the speed stream's {fr:.2f} Hz does not fit the signal: the mesh harmonics sit "
                 f"{100 * fit.offset:.2f} % away from it")
     return ""
+
+
+def declared_halfway(contrasts) -> float | None:
+    """The halfway contrast [dB] a machine's later windows are held to, from its declared windows' (nan where a
+    window's speed came from the signal): their lowest less HALFWAY_MARGIN_DB where that is under
+    COMB_OVER_HALFWAY_DB; None (the default) where it is not, or no declared window read one."""
+    read = [c for c in contrasts if math.isfinite(c)]
+    if not read or min(read) - HALFWAY_MARGIN_DB >= COMB_OVER_HALFWAY_DB:
+        return None
+    return float(min(read) - HALFWAY_MARGIN_DB)
 
 
 @dataclass
@@ -303,7 +324,7 @@ class WindowMonitor:
         self.tooth_trend: ToothTrend | None = None  # the departure from the machine's own pinion average
         self._learning: list[tuple[np.ndarray, float | None]] = []
         self._declared = 0  # windows still to learn the machine's baseline from (0: not learning)
-        self._healthy: list[tuple[np.ndarray, float | None, WindowFeatures, np.ndarray]] = []
+        self._healthy: list[tuple[np.ndarray, float | None, WindowFeatures, np.ndarray, float]] = []
         self._last_fr: float | None = None
         self._run: int | None = None
         self._reset(None)
@@ -330,6 +351,13 @@ class WindowMonitor:
         if self.baseline is None:
             return None
         return MachineBaseline(self.baseline, self.machine, self.tooth_trend.baseline if self.tooth_trend else None)
+
+    @property
+    def halfway_threshold(self) -> float:
+        """The halfway contrast [dB] the speed stream's fit is held to: the machine's own where its baseline has
+        one, COMB_OVER_HALFWAY_DB otherwise."""
+        own = self.machine.comb_over_halfway_db if self.machine is not None else None
+        return COMB_OVER_HALFWAY_DB if own is None else own
 
     @property
     def learning(self) -> tuple[int, int] | None:
@@ -447,9 +475,12 @@ class WindowMonitor:
             steady = previous is not None and abs(features.shaft_frequency - previous) < STEADY * previous
             why = "" if steady else "the speed is changing"
             analysed = (samples, fr)
+        halfway = float("nan")  # the window's halfway contrast [dB], where the speed stream's fit was read
         if not why and features.shaft_frequency_source in ("speed", ORDER_TRACKED):
-            why = speed_misfit(speed_fit(signals["spectrum"], features.shaft_frequency, self.settings.pinion_teeth,
-                                         self.settings.sideband_orders), features.shaft_frequency)
+            fit = speed_fit(signals["spectrum"], features.shaft_frequency, self.settings.pinion_teeth,
+                            self.settings.sideband_orders)
+            halfway = fit.over_halfway_db
+            why = speed_misfit(fit, features.shaft_frequency, -math.inf if self._declared else self.halfway_threshold)
         learned = None
         change = average = None
         if not why:  # a usable speed: the pinion's turns, and whether a tooth changed in them, whatever the verdict
@@ -457,14 +488,15 @@ class WindowMonitor:
                                  self.settings.wheel_teeth)
             average, change = turns.mean(axis=0), tooth_change(turns, self.settings.pinion_teeth)
         if self._declared and not why:
-            self._healthy.append((analysed[0].copy(), analysed[1], features, average))
+            self._healthy.append((analysed[0].copy(), analysed[1], features, average, halfway))
             self._declared -= 1
             total = len(self._healthy) + self._declared
             why = f"learning this machine's healthy baseline: window {len(self._healthy)} of {total}"
             if not self._declared:
                 learned = learn_machine_baseline([h[0] for h in self._healthy], [h[2] for h in self._healthy],
                                                  self.rate, [h[1] for h in self._healthy], self.settings,
-                                                 self.classifier, [h[3] for h in self._healthy])
+                                                 self.classifier, [h[3] for h in self._healthy],
+                                                 declared_halfway(h[4] for h in self._healthy))
                 self.use_baseline(learned)
                 self._healthy = []
         if not why and self.classifier is not None:
