@@ -564,6 +564,19 @@ def test_a_speed_twice_the_truth_gives_no_verdict():
     assert not any("does not fit" in e.unjudged for e in feed(right, mesh_signal(3.0), speed_history(3.0)))
 
 
+def test_a_speed_stream_that_fitted_is_not_held_to_the_halfway_lines_while_it_goes_on_without_a_jump():
+    """A broken tooth fills the lines between the mesh harmonics as a stream at twice the truth would: held to them
+    from its first window, a stream that has fitted the comb and goes on without a jump cannot have doubled."""
+    t = np.arange(int(6.0 * RATE)) / RATE
+    filled = mesh_signal(6.0) + 0.8 * np.sin(2 * math.pi * 10.5 * FR * t)
+    fresh = WindowMonitor(1.0, 0.5, CHANNEL, AnalysisSettings(), None)
+    refused = feed(fresh, filled[:int(3.0 * RATE)], speed_history(3.0))
+    assert refused and all("halfway between its mesh harmonics are as strong" in e.unjudged for e in refused)
+    following = WindowMonitor(1.0, 0.5, CHANNEL, AnalysisSettings(), None)
+    events = feed(following, np.concatenate([mesh_signal(3.0), filled[int(3.0 * RATE):]]), speed_history(6.0))
+    assert len(events) == 11 and not any(e.unjudged for e in events)
+
+
 def test_a_speed_half_the_truth_or_half_a_per_cent_off_gives_no_verdict():
     """At half the speed every odd member of the claimed comb is empty; 0.5 % off, the comb's best fit lies away
     from the claim by more than its lines resolve."""

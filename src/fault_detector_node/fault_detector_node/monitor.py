@@ -159,6 +159,11 @@ OFFSET_BINS = 2.0  # nor further than two spectral bins at the highest harmonic 
 # afterwards the machine's own threshold is its declared windows' lowest contrast less HALFWAY_MARGIN_DB, where
 # that is under COMB_OVER_HALFWAY_DB.
 HALFWAY_MARGIN_DB = 3.0
+# A broken tooth fills the halfway lines too (paper_realistic's TRF 4 under the 60-50-60 Hz sweep: 10-16 of 59
+# windows refused so), but a stream that has fitted the comb and goes on without a jump cannot have doubled: the
+# halfway contrast is held at a run's first window, and where the stream's speed jumps by more than STREAM_JUMP
+# from the last window it fitted (a sweep moves it about 2.5 % between windows; twice or half the truth, 50-100 %).
+STREAM_JUMP = 0.25
 
 
 def speed_misfit(fit: SpeedFit, fr: float, over_halfway_db: float = COMB_OVER_HALFWAY_DB) -> str:
@@ -326,6 +331,7 @@ class WindowMonitor:
         self._declared = 0  # windows still to learn the machine's baseline from (0: not learning)
         self._healthy: list[tuple[np.ndarray, float | None, WindowFeatures, np.ndarray, float]] = []
         self._last_fr: float | None = None
+        self._fitted_fr: float | None = None  # [Hz] the speed stream's at the last window it fitted; None: none yet
         self._run: int | None = None
         self._reset(None)
 
@@ -359,6 +365,13 @@ class WindowMonitor:
         own = self.machine.comb_over_halfway_db if self.machine is not None else None
         return COMB_OVER_HALFWAY_DB if own is None else own
 
+    def _held_halfway(self, fr: float) -> float:
+        """The halfway contrast [dB] a window's speed-stream fit at ``fr`` [Hz] is held to: none while a healthy
+        period is declared (the operator vouches for the stream) or while the stream goes on without a jump from a
+        window it fitted (STREAM_JUMP); otherwise ``halfway_threshold``."""
+        following = self._fitted_fr is not None and abs(fr - self._fitted_fr) <= STREAM_JUMP * self._fitted_fr
+        return -math.inf if self._declared or following else self.halfway_threshold
+
     @property
     def learning(self) -> tuple[int, int] | None:
         """(windows learned, windows declared) while the machine's baseline is being learned, else None."""
@@ -366,6 +379,7 @@ class WindowMonitor:
 
     def _reset(self, rate: float | None) -> None:
         self.rate = rate
+        self._fitted_fr = None
         self._restart_windows()
         self._buffer_start = 0  # stream index of _buffer[0]
         self._next_index = None
@@ -480,7 +494,10 @@ class WindowMonitor:
             fit = speed_fit(signals["spectrum"], features.shaft_frequency, self.settings.pinion_teeth,
                             self.settings.sideband_orders)
             halfway = fit.over_halfway_db
-            why = speed_misfit(fit, features.shaft_frequency, -math.inf if self._declared else self.halfway_threshold)
+            why = speed_misfit(fit, features.shaft_frequency, self._held_halfway(features.shaft_frequency))
+            self._fitted_fr = None if why else features.shaft_frequency
+        elif fr is None:
+            self._fitted_fr = None  # a stream that comes back may come back wrong
         learned = None
         change = average = None
         if not why:  # a usable speed: the pinion's turns, and whether a tooth changed in them, whatever the verdict
