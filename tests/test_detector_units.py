@@ -252,10 +252,13 @@ def test_a_flat_or_an_implausibly_large_channel_gets_no_verdict_that_names_it_wh
                 speed_history(3.0))
     assert all(e.report[1].summary.startswith("no verdict: implausible signal: the window's samples reach")
                for e in huge), huge[0].report[1].summary
-    # at rest the shaft's speed says more than the flat signal
-    resting = feed(WindowMonitor(1.0, 0.5, CHANNEL, AnalysisSettings(), classifier), np.zeros(60000),
-                   speed_history(3.0, frequency=0.01))
-    assert all(e.report[1].summary.startswith("no verdict: shaft too slow") for e in resting)
+    # at rest the shaft's speed says more than the flat signal, be it a crawl, a standstill or a backward drift:
+    # the machine at rest is one state, logged once
+    for crawl in (0.01, 0.0, -0.002):
+        resting = feed(WindowMonitor(1.0, 0.5, CHANNEL, AnalysisSettings(), classifier), np.zeros(60000),
+                       speed_history(3.0, frequency=crawl))
+        assert len(resting) == 5, crawl
+        assert all(e.report[1].summary.startswith("no verdict: shaft too slow") for e in resting), crawl
     blind = feed(WindowMonitor(1.0, 0.5, CHANNEL, AnalysisSettings(), classifier), np.zeros(60000), SpeedHistory())
     assert all(e.report[1].summary.startswith("no verdict: flat signal") for e in blind)
 

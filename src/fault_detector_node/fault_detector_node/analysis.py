@@ -337,11 +337,15 @@ def analyse_window(samples: np.ndarray, sample_rate: float, shaft_frequency: flo
         raise ValueError(f"a window is a 1-D array of at least {MIN_WINDOW_SAMPLES} samples")
     if not np.all(np.isfinite(samples)):
         raise ValueError("the window holds non-finite samples")
-    given = shaft_frequency is not None and bool(np.isfinite(shaft_frequency)) and shaft_frequency > 0
-    # a shaft too slow for the window says more than the flat signal of a machine at rest
-    reason = unanalysable_reason(samples.shape[0], sample_rate, shaft_frequency, settings) if given else ""
     low, high = float(samples.min()), float(samples.max())
-    if not reason and high - low < FLAT_SPAN:  # no line to read levels against: every ratio would be 0 / 0
+    flat = high - low < FLAT_SPAN  # no line to read levels against: every ratio would be 0 / 0
+    measured = shaft_frequency is not None and bool(np.isfinite(shaft_frequency))
+    # A speed at standstill or backwards is believed where the signal agrees that the machine is still (elsewhere
+    # the signal's own estimate is taken), and a shaft too slow for the window says more than the flat signal of a
+    # machine at rest: at rest is one state, whichever side of 0 Hz the speed reads.
+    given = measured and (shaft_frequency > 0 or flat)
+    reason = unanalysable_reason(samples.shape[0], sample_rate, shaft_frequency, settings) if given else ""
+    if not reason and flat:
         reason = (f"flat signal: the window's {samples.shape[0]} samples span {high - low:.3g} from {low + 0.0:.6g} "
                   "(a dead, disconnected or saturated sensor?)")
     if not reason and max(-low, high) > MAX_MAGNITUDE:
