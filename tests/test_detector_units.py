@@ -680,24 +680,30 @@ def test_the_speed_misfit_refuses_past_each_threshold_and_says_by_how_much():
              "over_halfway_db": (COMB_OVER_HALFWAY_DB - 0.5, "halfway between its mesh harmonics are as strong (10 "
                                                              "dB under them, 11 dB expected), as at twice the true "
                                                              "speed"),
-             "odd_db": (ODD_COMB_DB - 0.5, "its odd mesh harmonics are empty (-16 dB), as at half the true speed"),
+             "odd_db": (ODD_COMB_DB - 0.5, "its odd mesh harmonics are empty (16 dB under the best, 15 dB at most "
+                                           "expected), as at half the true speed"),
              "offset": (0.006, "the mesh harmonics sit 0.60 % away from it")}
     for field_name, (value, said) in cases.items():
         misfit = speed_misfit(with_fields(at_limits, **{field_name: value}), FR)
         assert said in misfit, (field_name, misfit)
     # where the lines resolve no better than two bins, those two bins are the limit
     assert speed_misfit(with_fields(at_limits, offset=0.004, resolved=0.0021), FR) == ""
-    # a machine's own halfway contrast holds in its place, and none is held while a healthy period is declared
+    # a machine's own contrasts hold in place of the defaults, and none is held while a healthy period is declared
     weak = with_fields(at_limits, over_halfway_db=4.0)
     assert speed_misfit(weak, FR, 3.5) == "" and speed_misfit(weak, FR, -math.inf) == ""
     assert "(4 dB under them, 5 dB expected)" in speed_misfit(weak, FR, 5.0)
+    lopsided = with_fields(at_limits, odd_db=-24.0)
+    assert speed_misfit(lopsided, FR, odd_db=-27.0) == "" and speed_misfit(lopsided, FR, odd_db=-math.inf) == ""
+    assert "(24 dB under the best, 21 dB at most expected)" in speed_misfit(lopsided, FR, odd_db=-21.0)
 
 
-def test_a_machine_s_own_halfway_contrast_is_its_declared_windows_lowest_less_a_margin_under_the_default():
-    from fault_detector_node.monitor import COMB_OVER_HALFWAY_DB, HALFWAY_MARGIN_DB, declared_halfway
-    assert declared_halfway([7.0, 5.0, math.nan, 9.0]) == 5.0 - HALFWAY_MARGIN_DB
-    assert declared_halfway([COMB_OVER_HALFWAY_DB + HALFWAY_MARGIN_DB, 30.0]) is None  # the default holds
-    assert declared_halfway([math.nan]) is None and declared_halfway([]) is None
+def test_a_machine_s_own_comb_contrast_is_its_declared_windows_lowest_less_a_margin_under_the_default():
+    from fault_detector_node.monitor import COMB_MARGIN_DB, COMB_OVER_HALFWAY_DB, ODD_COMB_DB, declared_contrast
+    assert declared_contrast([7.0, 5.0, math.nan, 9.0], COMB_OVER_HALFWAY_DB) == 5.0 - COMB_MARGIN_DB
+    assert declared_contrast([COMB_OVER_HALFWAY_DB + COMB_MARGIN_DB, 30.0], COMB_OVER_HALFWAY_DB) is None
+    assert declared_contrast([math.nan], COMB_OVER_HALFWAY_DB) is None and declared_contrast([], ODD_COMB_DB) is None
+    assert declared_contrast([-24.0, -20.0], ODD_COMB_DB) == -24.0 - COMB_MARGIN_DB
+    assert declared_contrast([-9.0, -2.0], ODD_COMB_DB) is None  # the default holds
 
 
 @pytest.mark.parametrize("f0, rise", [(20.0, 8.0), (28.0, -8.0)])  # [Hz], [Hz/s]: 40 % faster, 29 % slower

@@ -35,9 +35,10 @@ class FeatureBaseline:
     mean: tuple[float, ...]  # every feature
     covariance: tuple[tuple[float, ...], ...]  # of the detection features
     shaft_frequency_range: tuple[float, float]  # [Hz] over the declared windows
-    # [dB] the halfway contrast the speed stream's fit is held to on this machine (monitor.declared_halfway);
-    # None: the detector's default
+    # [dB] the halfway and the odd contrast the speed stream's fit is held to on this machine
+    # (monitor.declared_contrast); None: the detector's default
     comb_over_halfway_db: float | None = None
+    odd_comb_db: float | None = None
 
     def speed_range(self) -> tuple[float, float]:
         low, high = self.shaft_frequency_range
@@ -82,8 +83,8 @@ class MachineBaseline:
             mean = tuple(float(v) for v in f["mean"])
             covariance = tuple(tuple(float(v) for v in row) for row in f["covariance"])
             low, high = (float(v) for v in f["shaft_frequency_range"])
-            halfway = f.get("comb_over_halfway_db")
-            halfway = None if halfway is None else float(halfway)
+            contrasts = {key: None if f.get(key) is None else float(f[key])
+                         for key in ("comb_over_halfway_db", "odd_comb_db")}
         except (KeyError, TypeError, ValueError) as error:
             raise ValueError(f"the baseline's features are incomplete or malformed ({type(error).__name__}: "
                              f"{error})") from None
@@ -98,9 +99,10 @@ class MachineBaseline:
                              "definite: learn it again")
         if not 0 < low <= high:
             raise ValueError(f"the baseline's shaft frequency range {low:g}-{high:g} Hz is not a range")
-        if halfway is not None and not np.isfinite(halfway):
-            raise ValueError(f"the baseline's halfway contrast {halfway} dB is not a number")
-        return cls(phase, FeatureBaseline(names, mean, covariance, (low, high), halfway), tooth)
+        for key, value in contrasts.items():
+            if value is not None and not np.isfinite(value):
+                raise ValueError(f"the baseline's {key} {value} is not a number")
+        return cls(phase, FeatureBaseline(names, mean, covariance, (low, high), **contrasts), tooth)
 
     @classmethod
     def load(cls, path: str) -> "MachineBaseline":
@@ -125,11 +127,12 @@ def learn_machine_baseline(windows: list[np.ndarray], features: list[WindowFeatu
                            shaft_frequencies: list[float | None], settings: AnalysisSettings,
                            classifier: FaultClassifier | None,
                            pinion_averages: list[np.ndarray] = (),
-                           comb_over_halfway_db: float | None = None) -> MachineBaseline:
+                           comb_over_halfway_db: float | None = None,
+                           odd_comb_db: float | None = None) -> MachineBaseline:
     """The baseline of windows declared healthy; the feature part needs the classifier (its standardisation), the
     tooth part the windows' pinion averages (``tooth_trend.pinion_average``), enough for a horizon
-    (``tooth_trend.learnable``). ``comb_over_halfway_db``: the machine's own halfway contrast for the speed
-    stream's fit (``monitor.declared_halfway``), kept with the features."""
+    (``tooth_trend.learnable``). ``comb_over_halfway_db``, ``odd_comb_db``: the machine's own contrasts for the
+    speed stream's fit (``monitor.declared_contrast``), kept with the features."""
     phase = learn_baseline(windows, sample_rate, shaft_frequencies, settings)
     if classifier is None:
         return MachineBaseline(phase)
@@ -143,4 +146,4 @@ def learn_machine_baseline(windows: list[np.ndarray], features: list[WindowFeatu
     covariance = ((n - 1) * own + PRIOR_WINDOWS * prior) / (n - 1 + PRIOR_WINDOWS)
     return MachineBaseline(phase, FeatureBaseline(FEATURE_NAMES, tuple(z.mean(axis=0)),
                                                   tuple(map(tuple, covariance)), (min(speeds), max(speeds)),
-                                                  comb_over_halfway_db), tooth)
+                                                  comb_over_halfway_db, odd_comb_db), tooth)

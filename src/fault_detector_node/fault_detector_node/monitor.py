@@ -154,44 +154,50 @@ OFFSET_BINS = 2.0  # nor further than two spectral bins at the highest harmonic 
 # The halfway contrast is the machine's as much as the speed's: a housing resonance between two mesh harmonics
 # raises the sidebands' floor halfway between them. On small_50hz_realistic (seed 1) the true speed gives 3.8-11.4
 # dB (median 7.1) in 199 windows, twice it up to 5.2 dB, while paper_realistic at twice the speed reaches 19 dB;
-# no one threshold tells the two apart on every machine (docs/robustness.md). So the operator's declaration of a
-# healthy period vouches for the speed stream's fit too: the declared windows are not held to the contrast, and
-# afterwards the machine's own threshold is its declared windows' lowest contrast less HALFWAY_MARGIN_DB, where
-# that is under COMB_OVER_HALFWAY_DB.
-HALFWAY_MARGIN_DB = 3.0
+# no one threshold tells the two apart on every machine (docs/robustness.md). The odd harmonics' level is the
+# machine's too: Kahraman and Singh's pair, its second mesh harmonic on its resonance, has the first and third 24 dB
+# under it at the true speed (docs/outside_evaluation.md). So the operator's declaration of a healthy period vouches
+# for the speed stream's fit too: the declared windows are not held to either contrast, and afterwards the machine's
+# own threshold for each is its declared windows' lowest less COMB_MARGIN_DB, where that is under the default
+# (COMB_OVER_HALFWAY_DB, ODD_COMB_DB).
+COMB_MARGIN_DB = 3.0
 # A broken tooth fills the halfway lines too (paper_realistic's TRF 4 under the 60-50-60 Hz sweep: 10-16 of 59
-# windows refused so), but a stream that has fitted the comb and goes on without a jump cannot have doubled: the
-# halfway contrast is held at a run's first window, and where the stream's speed jumps by more than STREAM_JUMP
-# from the last window it fitted (a sweep moves it about 2.5 % between windows; twice or half the truth, 50-100 %).
+# windows refused so), but a stream that has fitted the comb and goes on without a jump cannot have doubled or
+# halved: the two contrasts are held at a run's first window, and where the stream's speed jumps by more than
+# STREAM_JUMP from the last window it fitted (a sweep moves it about 2.5 % between windows; twice or half the truth,
+# 50-100 %).
 STREAM_JUMP = 0.25
 
 
-def speed_misfit(fit: SpeedFit, fr: float, over_halfway_db: float = COMB_OVER_HALFWAY_DB) -> str:
+def speed_misfit(fit: SpeedFit, fr: float, over_halfway_db: float = COMB_OVER_HALFWAY_DB,
+                 odd_db: float = ODD_COMB_DB) -> str:
     """Why the speed stream's shaft frequency ``fr`` does not fit the window's mesh comb; "" when it does. The mesh
-    harmonics are held to stand ``over_halfway_db`` over the lines halfway between them (-inf: not held)."""
+    harmonics are held to stand ``over_halfway_db`` over the lines halfway between them, and the best odd one to
+    stand no more than ``-odd_db`` under the best (-inf: not held)."""
     if fit.best_db < COMB_OVER_FLOOR_DB:
         return f"no mesh harmonic of the speed stream's {fr:.2f} Hz stands over the spectrum ({fit.best_db:.0f} dB)"
     if fit.over_halfway_db < over_halfway_db:
         return (f"the speed stream's {fr:.2f} Hz does not fit the signal: the lines halfway between its mesh "
                 f"harmonics are as strong ({fit.over_halfway_db:.0f} dB under them, {over_halfway_db:.0f} dB "
                 "expected), as at twice the true speed")
-    if fit.odd_db < ODD_COMB_DB:
+    if fit.odd_db < odd_db:
         return (f"the speed stream's {fr:.2f} Hz does not fit the signal: its odd mesh harmonics are empty "
-                f"({fit.odd_db:.0f} dB), as at half the true speed")
+                f"({-fit.odd_db:.0f} dB under the best, {-odd_db:.0f} dB at most expected), as at half the true speed")
     if fit.offset > max(COMB_OFFSET, OFFSET_BINS * fit.resolved):
         return (f"the speed stream's {fr:.2f} Hz does not fit the signal: the mesh harmonics sit "
                 f"{100 * fit.offset:.2f} % away from it")
     return ""
 
 
-def declared_halfway(contrasts) -> float | None:
-    """The halfway contrast [dB] a machine's later windows are held to, from its declared windows' (nan where a
-    window's speed came from the signal): their lowest less HALFWAY_MARGIN_DB where that is under
-    COMB_OVER_HALFWAY_DB; None (the default) where it is not, or no declared window read one."""
+def declared_contrast(contrasts, default: float) -> float | None:
+    """The contrast [dB] of the speed stream's fit (the halfway or the odd one) a machine's later windows are held
+    to, from its declared windows' (nan where a window's speed came from the signal): their lowest less
+    COMB_MARGIN_DB where that is under ``default``; None (the default holds) where it is not, or no declared window
+    read one."""
     read = [c for c in contrasts if math.isfinite(c)]
-    if not read or min(read) - HALFWAY_MARGIN_DB >= COMB_OVER_HALFWAY_DB:
+    if not read or min(read) - COMB_MARGIN_DB >= default:
         return None
-    return float(min(read) - HALFWAY_MARGIN_DB)
+    return float(min(read) - COMB_MARGIN_DB)
 
 
 @dataclass
@@ -359,18 +365,19 @@ class WindowMonitor:
         return MachineBaseline(self.baseline, self.machine, self.tooth_trend.baseline if self.tooth_trend else None)
 
     @property
-    def halfway_threshold(self) -> float:
-        """The halfway contrast [dB] the speed stream's fit is held to: the machine's own where its baseline has
-        one, COMB_OVER_HALFWAY_DB otherwise."""
-        own = self.machine.comb_over_halfway_db if self.machine is not None else None
-        return COMB_OVER_HALFWAY_DB if own is None else own
+    def comb_thresholds(self) -> tuple[float, float]:
+        """The halfway and the odd contrast [dB] the speed stream's fit is held to: the machine's own where its
+        baseline has them, COMB_OVER_HALFWAY_DB and ODD_COMB_DB otherwise."""
+        halfway, odd = (self.machine.comb_over_halfway_db, self.machine.odd_comb_db) if self.machine is not None \
+            else (None, None)
+        return (COMB_OVER_HALFWAY_DB if halfway is None else halfway, ODD_COMB_DB if odd is None else odd)
 
-    def _held_halfway(self, fr: float) -> float:
-        """The halfway contrast [dB] a window's speed-stream fit at ``fr`` [Hz] is held to: none while a healthy
-        period is declared (the operator vouches for the stream) or while the stream goes on without a jump from a
-        window it fitted (STREAM_JUMP); otherwise ``halfway_threshold``."""
+    def _held_comb(self, fr: float) -> tuple[float, float]:
+        """The halfway and the odd contrast [dB] a window's speed-stream fit at ``fr`` [Hz] is held to: none while a
+        healthy period is declared (the operator vouches for the stream) or while the stream goes on without a jump
+        from a window it fitted (STREAM_JUMP); otherwise ``comb_thresholds``."""
         following = self._fitted_fr is not None and abs(fr - self._fitted_fr) <= STREAM_JUMP * self._fitted_fr
-        return -math.inf if self._declared or following else self.halfway_threshold
+        return (-math.inf, -math.inf) if self._declared or following else self.comb_thresholds
 
     @property
     def learning(self) -> tuple[int, int] | None:
@@ -489,12 +496,11 @@ class WindowMonitor:
             steady = previous is not None and abs(features.shaft_frequency - previous) < STEADY * previous
             why = "" if steady else "the speed is changing"
             analysed = (samples, fr)
-        halfway = float("nan")  # the window's halfway contrast [dB], where the speed stream's fit was read
+        fit = None  # the speed stream's fit to the window, where it was read
         if not why and features.shaft_frequency_source in ("speed", ORDER_TRACKED):
             fit = speed_fit(signals["spectrum"], features.shaft_frequency, self.settings.pinion_teeth,
                             self.settings.sideband_orders)
-            halfway = fit.over_halfway_db
-            why = speed_misfit(fit, features.shaft_frequency, self._held_halfway(features.shaft_frequency))
+            why = speed_misfit(fit, features.shaft_frequency, *self._held_comb(features.shaft_frequency))
             self._fitted_fr = None if why else features.shaft_frequency
         elif fr is None:
             self._fitted_fr = None  # a stream that comes back may come back wrong
@@ -505,15 +511,17 @@ class WindowMonitor:
                                  self.settings.wheel_teeth)
             average, change = turns.mean(axis=0), tooth_change(turns, self.settings.pinion_teeth)
         if self._declared and not why:
-            self._healthy.append((analysed[0].copy(), analysed[1], features, average, halfway))
+            self._healthy.append((analysed[0].copy(), analysed[1], features, average, fit))
             self._declared -= 1
             total = len(self._healthy) + self._declared
             why = f"learning this machine's healthy baseline: window {len(self._healthy)} of {total}"
             if not self._declared:
-                learned = learn_machine_baseline([h[0] for h in self._healthy], [h[2] for h in self._healthy],
-                                                 self.rate, [h[1] for h in self._healthy], self.settings,
-                                                 self.classifier, [h[3] for h in self._healthy],
-                                                 declared_halfway(h[4] for h in self._healthy))
+                fits = [h[4] for h in self._healthy if h[4] is not None]
+                learned = learn_machine_baseline(
+                    [h[0] for h in self._healthy], [h[2] for h in self._healthy], self.rate,
+                    [h[1] for h in self._healthy], self.settings, self.classifier, [h[3] for h in self._healthy],
+                    declared_contrast([f.over_halfway_db for f in fits], COMB_OVER_HALFWAY_DB),
+                    declared_contrast([f.odd_db for f in fits], ODD_COMB_DB))
                 self.use_baseline(learned)
                 self._healthy = []
         if not why and self.classifier is not None:
