@@ -3,7 +3,7 @@ SHELL := /bin/bash
 RUN := tools/in_env.sh
 PYTEST_ARGS ?=
 
-.PHONY: setup test demo bench figures calibrate evaluate evaluate-machines bags fem-report body-fit mutation lock clean
+.PHONY: setup test demo bench figures calibrate evaluate evaluate-machines evaluate-outside bags fem-report body-fit mutation lock clean
 
 setup:
 	@tools/setup_env.sh
@@ -30,6 +30,9 @@ evaluate: setup
 
 evaluate-machines: setup
 	@$(RUN) python -m drivetrain_lab.machine_evaluation
+
+evaluate-outside: setup
+	@$(RUN) python -m drivetrain_lab.outside_evaluation
 
 bags: setup
 	@$(RUN) python -m drivetrain_lab.bag_recording
