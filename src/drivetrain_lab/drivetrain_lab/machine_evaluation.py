@@ -35,7 +35,8 @@ def judged(reports: list[dict]) -> list[dict]:
 
 
 def rates(reports: list[dict], truth: FaultLabel) -> dict:
-    """Of the judged windows: detected (any alarm), typed (the right type), staged (type and stage); and detected
+    """Of the judged windows: detected (any alarm), typed (the right type), mistyped (a fault of another type: what
+    misleads a maintenance engineer, where "type undetermined" does not), staged (type and stage); and detected
     once the tooth trend's long horizon holds its windows (from the LONG-th judged window of the recording)."""
     seen = judged(reports)
     n = len(seen)
@@ -43,10 +44,12 @@ def rates(reports: list[dict], truth: FaultLabel) -> dict:
     settled = seen[LONG - 1:]
     settled_alarm = sum(r["verdict"] in ALARMS for r in settled)
     typed = sum(r["verdict"] == VerdictKind.FAULT.value and r["fault_type"] == truth.fault_type for r in seen)
+    mistyped = sum(r["verdict"] == VerdictKind.FAULT.value and r["fault_type"] != truth.fault_type for r in seen)
     staged = sum(r["verdict"] == VerdictKind.FAULT.value and (r["fault_type"], r["stage"]) ==
                  (truth.fault_type, truth.stage) for r in seen)
     return {"windows": len(reports), "judged": n, "detected": alarm / n if n else float("nan"),
-            "typed": typed / n if n else float("nan"), "staged": staged / n if n else float("nan"),
+            "typed": typed / n if n else float("nan"), "mistyped": mistyped / n if n else float("nan"),
+            "staged": staged / n if n else float("nan"),
             "settled": len(settled), "detected_settled": settled_alarm / len(settled) if settled else float("nan")}
 
 
@@ -129,12 +132,14 @@ def write_report(results: dict, operating: dict, path: Path, seconds: float) -> 
                   + f"; the healthy departure after learning at most {percent(h['tooth_worst'])} % of its "
                   "threshold.", "",
                   "| fault | judged (cal / own) | detected % (cal / own) | own: detected % from window "
-                  f"{LONG} on | type right % (cal / own) | stage right % (cal / own) |", "|---|---|---|---|---|---|"]
+                  f"{LONG} on | type right % (cal / own) | type wrong % (cal / own) | stage right % (cal / own) |",
+                  "|---|---|---|---|---|---|---|"]
         for fault, r in entry["faults"].items():
             c, b = r["calibration"], r["baseline"]
             lines.append(f"| {fault} | {c['judged']} / {b['judged']} | {percent(c['detected'])} / "
                          f"{percent(b['detected'])} | {percent(b['detected_settled'])} of {b['settled']} | "
                          f"{percent(c['typed'])} / {percent(b['typed'])} | "
+                         f"{percent(c['mistyped'])} / {percent(b['mistyped'])} | "
                          f"{percent(c['staged'])} / {percent(b['staged'])} |")
         lines.append("")
     lines += ["## The calibration's machine at changing conditions", "",
@@ -169,6 +174,7 @@ def summary_lines(results: dict) -> list[str]:
             figures[key + "_detected"].append(r["baseline"]["detected"])
             figures[key + "_settled"].append(r["baseline"]["detected_settled"])
             figures[key + "_typed"].append(r["baseline"]["typed"])
+            figures[key + "_mistyped"].append(r["baseline"]["mistyped"])
 
     def mean(figures: dict, key: str) -> float:
         values = [v for v in figures.get(key, ()) if v == v]
@@ -185,7 +191,7 @@ def summary_lines(results: dict) -> list[str]:
                 f"in {spread('stage1_detected')} of the windows (target >= 80 %), in {spread('stage1_settled')} from "
                 f"the {LONG}th window of the recording on (the tooth trend's long horizon full); stages >= 2 "
                 f"detected in {spread('later_detected')} (target >= 95 %, >= 90 % on another machine), type right "
-                f"in {spread('later_typed')} (target >= 95 %).")
+                f"in {spread('later_typed')} (target >= 95 %), another type named in {spread('later_mistyped')}.")
         steady = by_machine.get((drivetrain, "{}"))
         if point != "{}" and steady is not None:
             names = {"fa": "false alarms", "stage1_detected": "stage 1 detected", "later_detected":

@@ -134,13 +134,14 @@ def write_report(results: dict, path: Path, seconds: float, pair: OutsidePair) -
              f"{DECLARED_WINDOWS} judged windows declared healthy, its later windows judged against them (the false "
              "alarms), then each cracked-tooth recording judged against the same baseline. 'detected': the share of "
              "judged windows with a fault or an undetermined verdict; 'typed': a fault named a tooth root fracture "
-             "(the twin's name for a cracked tooth).", "",
+             "(the twin's name for a cracked tooth); 'mistyped': a fault of another type named.", "",
              "| seed | healthy: judged, false alarms % | " + " | ".join(
-                 f"{100 * loss:g} % loss: judged, detected %, typed %" for loss in LOSSES) + " |",
+                 f"{100 * loss:g} % loss: judged, detected, typed, mistyped %" for loss in LOSSES) + " |",
              "|---|---|" + "---|" * len(LOSSES)]
     for seed, entry in results.items():
         h = entry["healthy"]
-        cells = [f"{r['judged']}, {percent(r['detected'])}, {percent(r['typed'])}" for r in entry["faults"].values()]
+        cells = [f"{r['judged']}, {percent(r['detected'])}, {percent(r['typed'])}, {percent(r['mistyped'])}"
+                 for r in entry["faults"].values()]
         lines.append(f"| {seed} | {h['judged']}, {percent(h['detected'])}"
                      f"{'' if entry['learned'] else ' (NO baseline learned)'} | " + " | ".join(cells) + " |")
     lines += ["", "The verdicts of the cracked recordings, all seeds together:", "",
@@ -171,7 +172,8 @@ def summary_lines(results: dict) -> list[str]:
     for loss in LOSSES:
         out.append(f"- The cracked tooth at {100 * loss:g} % stiffness loss: detected in "
                    f"{spread([e['faults'][loss]['detected'] for e in results.values()])} of the judged windows, "
-                   f"typed a root fracture in {spread([e['faults'][loss]['typed'] for e in results.values()])}.")
+                   f"typed a root fracture in {spread([e['faults'][loss]['typed'] for e in results.values()])}, "
+                   f"another type named in {spread([e['faults'][loss]['mistyped'] for e in results.values()])}.")
     return out
 
 
