@@ -57,7 +57,7 @@ def test_a_cracked_tooth_of_an_outside_machine_is_detected_against_its_declared_
     the outside machine's later healthy windows healthy and every window of its cracked tooth (the workflow's 13 %
     stiffness loss) a fault. Undeclared, it refuses the true speed: the pair's second mesh harmonic, on its
     resonance, stands 24 dB over the odd ones, as a speed stream at half the truth would make it look."""
-    noise = noise_rms(PAIR)
+    noise = noise_rms(PAIR, 20.0)
     write_recording(tmp_path / "healthy", PAIR, 0.0, 30.0, noise, seed=1)
     write_recording(tmp_path / "cracked", PAIR, 0.13, 8.0, noise, seed=2)
     undeclared = replay(str(tmp_path / "healthy")).reports
