@@ -839,3 +839,18 @@ def test_every_window_of_any_finite_stream_gets_a_report_and_nothing_stops_the_m
         events += monitor.flush(history, phases)
         reports = [e.report for e in events if e.report is not None]
         assert len(reports) == 3 and all(verdict is not None for _, verdict in reports), (a, s, c)
+
+
+def test_the_features_type_a_fault_only_on_the_pair_they_were_calibrated_on():
+    from fault_detector_node.classifier import Verdict
+    from fault_detector_node.monitor import typed_where_calibrated
+    typed = Verdict(VerdictKind.FAULT, "flank_fracture", 3, 0.97, 13.4, "flank_fracture stage 3; distance 13.4")
+    paper, other = AnalysisSettings(), AnalysisSettings(pinion_teeth=16, wheel_teeth=16, tsa_points=768)
+    assert typed_where_calibrated(typed, (21, 57), paper) is typed
+    assert typed_where_calibrated(typed, None, other) is typed  # a model that does not say types on any pair
+    untyped = typed_where_calibrated(typed, (21, 57), other)
+    assert (untyped.verdict, untyped.fault_type, untyped.stage) == (VerdictKind.UNDETERMINED, "", 0)
+    assert untyped.healthy_distance == 13.4 and untyped.summary.startswith(
+        "fault; type undetermined: the features' fault types are calibrated on a 21/57-tooth pair, this one is 16/16")
+    healthy = Verdict(VerdictKind.HEALTHY, "", 0, 0.9, 1.2, "features within the healthy range")
+    assert typed_where_calibrated(healthy, (21, 57), other) is healthy

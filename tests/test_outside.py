@@ -55,8 +55,9 @@ def test_the_fixed_step_integration_agrees_with_scipy_s_adaptive_runge_kutta(los
 def test_a_cracked_tooth_of_an_outside_machine_is_detected_against_its_declared_baseline(tmp_path):
     """Told only its teeth (the description in the bag) and given its first healthy windows, the detector judges
     the outside machine's later healthy windows healthy and every window of its cracked tooth (the workflow's 13 %
-    stiffness loss) a fault. Undeclared, it refuses the true speed: the pair's second mesh harmonic, on its
-    resonance, stands 24 dB over the odd ones, as a speed stream at half the truth would make it look."""
+    stiffness loss) a fault, of a type the twin's features do not tell on this pair. Undeclared, it refuses the
+    true speed: the pair's second mesh harmonic, on its resonance, stands 24 dB over the odd ones, as a speed stream
+    at half the truth would make it look."""
     noise = noise_rms(PAIR, 20.0)
     write_recording(tmp_path / "healthy", PAIR, 0.0, 30.0, noise, seed=1)
     write_recording(tmp_path / "cracked", PAIR, 0.13, 8.0, noise, seed=2)
@@ -72,6 +73,9 @@ def test_a_cracked_tooth_of_an_outside_machine_is_detected_against_its_declared_
     assert cracked.truth == [(0, CRACKED)]
     assert len(cracked.reports) == 15 and all(r["verdict"] in ALARMS for r in cracked.reports), \
         [r["summary"] for r in cracked.reports]
+    # the features' fault types are the twin's pair's: on this one they name none
+    assert all(r["fault_type"] == "" for r in cracked.reports), [r["summary"] for r in cracked.reports]
+    assert any("calibrated on a 21/57-tooth pair, this one is 16/16" in r["summary"] for r in cracked.reports)
 
     # the machine's own odd contrast still tells a speed stream at half the truth
     signal = transmission_error_acceleration(PAIR, 3.0) + np.random.default_rng(3).normal(0.0, noise, int(3 * RATE))

@@ -21,7 +21,7 @@ from fault_detector_node.classifier import DEFAULT_MODEL, feature_vector, fit
 
 from .fleet import add_cluster_arguments, dask_client
 from .progress import progress
-from .signatures import featurize, operating_grid, record
+from .signatures import ANALYSIS, featurize, operating_grid, record
 
 FREQUENCIES = (40.0, 50.0, 60.0)
 LOADS = (0.25, 0.5, 0.75, 1.0)
@@ -54,6 +54,7 @@ def main(argv=None):
                   flush=True)
     model = fit(np.array(vectors), labels)
     model["shaft_frequency_range_hz"] = [0.9 * min(shaft), 1.1 * max(shaft)]
+    model["calibrated_teeth"] = [ANALYSIS.pinion_teeth, ANALYSIS.wheel_teeth]
     model["calibration"] = {"frequencies_hz": FREQUENCIES, "load_fractions": LOADS,
                             "noise_snr_db": [str(n) for n in NOISE_DB], "windows": len(labels)}
     DEFAULT_MODEL.resolve().write_text(json.dumps(model, indent=1))

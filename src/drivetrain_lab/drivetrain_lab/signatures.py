@@ -30,6 +30,7 @@ OUTPUT_RATE = SensorParameters().output_rate
 CURRENT_RATE = CurrentSensorParameters().output_rate
 CHANNEL = topics.ACCELERATION_CHANNELS[1]  # pinion y, as the paper analyses
 WINDOW, OVERLAP = 1.0, 0.5  # [s], [-]: the detector node's defaults
+ANALYSIS = AnalysisSettings()  # the paper machine's pair, on which the signatures are simulated
 
 
 def label(fault: Fault) -> FaultLabel:
@@ -122,7 +123,7 @@ def featurize(recordings: list[Recording], snr_db: float, seed: int, classifier:
     windows); every recording, the healthy one included, is then judged with it. Noise is drawn per recording
     from ``seed``. Without a classifier (calibration) the verdicts are None.
     """
-    settings = AnalysisSettings()
+    settings = ANALYSIS
     rng = np.random.default_rng(seed)
     streams = [(r, noisy(r, snr_db, rng)) for r in recordings]
     healthy, accel = next((r, a) for r, a in streams if r.fault == Fault())

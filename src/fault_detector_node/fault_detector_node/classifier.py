@@ -79,6 +79,10 @@ class FaultClassifier:
         self.log_priors = np.log(np.array(model["priors"]))
         # shaft frequencies the calibration covered, with a 10 % margin
         self.shaft_frequency_range = tuple(model.get("shaft_frequency_range_hz", (0.0, float("inf"))))
+        # (pinion, wheel) teeth of the pair the calibration's faults were simulated on; None: a model that does not
+        # say (one fitted in a test), whose types are taken on any pair
+        teeth = model.get("calibrated_teeth")
+        self.calibrated_teeth = None if teeth is None else (int(teeth[0]), int(teeth[1]))
         # the shapes that name a tooth's departure from a machine's own healthy average (tooth_calibration)
         signatures = model.get("tooth_signatures")
         self.tooth_signatures = ToothSignatures.from_dict(signatures) if signatures is not None else None

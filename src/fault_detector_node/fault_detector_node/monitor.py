@@ -273,6 +273,22 @@ def current_fields(signature: CurrentSignature | None) -> dict:
             "current_floor_db": signature.floor_db}
 
 
+def typed_where_calibrated(verdict: Verdict, calibrated_teeth: tuple[int, int] | None,
+                           settings: AnalysisSettings) -> Verdict:
+    """The classifier's verdict, with the type its features name kept only on a pair of the tooth counts its faults
+    were simulated on. On other kinematics a fault moves the features elsewhere: small_50hz_realistic's stages 2-4
+    were typed right in 10 % of their windows and wrong in 15 %, and another authors' cracked tooth
+    (docs/outside_evaluation.md) was named a flank fracture in every window. There a fault the features type is a
+    fault of undetermined type; a tooth signature may still name it (``tooth_verdict``)."""
+    teeth = (settings.pinion_teeth, settings.wheel_teeth)
+    if verdict.verdict is not VerdictKind.FAULT or calibrated_teeth is None or teeth == calibrated_teeth:
+        return verdict
+    return Verdict(VerdictKind.UNDETERMINED, "", 0, verdict.confidence, verdict.healthy_distance,
+                   f"fault; type undetermined: the features' fault types are calibrated on a {calibrated_teeth[0]}/"
+                   f"{calibrated_teeth[1]}-tooth pair, this one is {teeth[0]}/{teeth[1]} (the features: "
+                   f"{verdict.summary})")
+
+
 def tooth_verdict(verdict: Verdict, found: Departure, signatures: ToothSignatures | None,
                   pinion_teeth: int) -> Verdict:
     """The classifier's verdict with the tooth trend's evidence. A tooth that departs from the machine's healthy
@@ -536,7 +552,8 @@ class WindowMonitor:
         elif why:
             verdict = Verdict(VerdictKind.NO_DATA, "", 0, 0.0, float("nan"), f"no verdict: {why}")
         else:
-            verdict = self.classifier.classify(features, self.machine)
+            verdict = typed_where_calibrated(self.classifier.classify(features, self.machine),
+                                             self.classifier.calibrated_teeth, self.settings)
         if self.tooth_trend is not None and verdict is not None:
             if why:
                 self.tooth_trend.clear()  # the trend averages consecutive judged windows
