@@ -225,8 +225,12 @@ def source_section(pair: OutsidePair) -> list[str]:
             "- The speed stream is the constant shaft speed at 1 kHz, as a tachometer gives it; the model has no "
             "motor, no speed fluctuation and no manufacturing errors. The noise is white Gaussian, its own seed per "
             "recording.",
-            "- Every recording is a bag in `out/outside_evaluation/seed_N/` (healthy, and cracked_L with the loss L in "
-            "thousandths): `replay_bag` reads them like any other. The healthy one lasts "
+            "- The description in each bag gives the pair's teeth and, as the supply of a motor of one pole pair, "
+            "its shaft frequency: the detector searches a speed around it only where no speed stream covers a "
+            "window. The inverter's carrier is the twin's default; the lines the detector looks for there are "
+            "absent.",
+            "- Every recording is a bag in `out/outside_evaluation/snr_S_seed_N/` (healthy, and cracked_L with the "
+            "loss L in thousandths): `replay_bag` reads them like any other. The healthy one lasts "
             f"{HEALTHY_SECONDS:g} s, each cracked one {FAULT_SECONDS:g} s.", ""]
 
 
