@@ -8,8 +8,9 @@ from scipy.integrate import solve_ivp
 from scipy.signal import resample_poly
 
 from drivetrain_lab import outside_model
-from drivetrain_lab.outside_evaluation import CRACKED, RATE, description, noise_rms, write_recording
+from drivetrain_lab.outside_evaluation import CHANNEL, CRACKED, RATE, description, noise_rms, write_recording
 from drivetrain_lab.outside_model import OutsidePair, transmission_error_acceleration
+from drivetrain_ros import topics
 from drivetrain_ros.waveform import Waveform
 from fault_detector_node.classifier import FaultClassifier
 from fault_detector_node.labels import FaultLabel, VerdictKind
@@ -79,13 +80,13 @@ def test_a_cracked_tooth_of_an_outside_machine_is_detected_against_its_declared_
 
     # the machine's own odd contrast still tells a speed stream at half the truth
     signal = transmission_error_acceleration(PAIR, 3.0) + np.random.default_rng(3).normal(0.0, noise, int(3 * RATE))
-    monitor = WindowMonitor(1.0, 0.5, "pinion_accel_y", nameplate_of(description(PAIR)).settings(),
+    monitor = WindowMonitor(1.0, 0.5, topics.ACCELERATION_CHANNELS[CHANNEL], nameplate_of(description(PAIR)).settings(),
                             FaultClassifier.load())
     monitor.use_baseline(own.baseline)
     half = SpeedHistory()
     half.add(Waveform(np.full((3000, 1), math.pi * PAIR.shaft_frequency), 1000.0, 0, ("rotor_speed",), ("rad/s",), 0))
-    samples = np.zeros((signal.shape[0], 4))
-    samples[:, 1] = signal
-    events = monitor.add(Waveform(samples, RATE, 0, ("pinion_accel_x", "pinion_accel_y", "gear_accel_x",
-                                                     "gear_accel_y"), ("m/s^2",) * 4, 0), half)
+    samples = np.zeros((signal.shape[0], len(topics.ACCELERATION_CHANNELS)))
+    samples[:, CHANNEL] = signal
+    events = monitor.add(Waveform(samples, RATE, 0, topics.ACCELERATION_CHANNELS,
+                                  ("m/s^2",) * len(topics.ACCELERATION_CHANNELS), 0), half)
     assert events and all("as at half the true speed" in e.unjudged for e in events), [e.unjudged for e in events]

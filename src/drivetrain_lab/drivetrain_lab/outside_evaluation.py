@@ -14,17 +14,20 @@ against that baseline. Writes docs/outside_evaluation.md.
 from __future__ import annotations
 
 import argparse
+import functools
 import math
 import time
 from pathlib import Path
 
 import numpy as np
 
-from fault_detector_node.labels import FaultLabel
+from drivetrain_ros import topics
+from fault_detector_node.labels import FaultLabel, VerdictKind
+from fault_detector_node.replay import DEFAULT_CHANNEL
 from fault_detector_node.tooth_trend import DECLARED_WINDOWS
 
 from .fleet import add_cluster_arguments, dask_client
-from .machine_evaluation import percent, rates
+from .machine_evaluation import percent, rate_spread, rates
 from .outside_model import OVERSAMPLING, SETTLE, STEPS_PER_SAMPLE, OutsidePair, transmission_error_acceleration
 
 ROOT = Path(__file__).resolve().parents[3]  # the repository's, from the source tree (the build links to it)
@@ -36,7 +39,8 @@ FAULT_SECONDS = 30.0
 # the workflow's cracked tooth's peak stiffness loss, and a half, a fifth, a tenth and a twentieth of it
 LOSSES = (0.13, 0.065, 0.026, 0.013, 0.0065)
 SEEDS = (1, 2, 3)
-CHANNEL = 1  # topics.ACCELERATION_CHANNELS[1], pinion_accel_y: the line of action, where the detector listens
+CHANNEL = topics.ACCELERATION_CHANNELS.index(DEFAULT_CHANNEL)  # pinion_accel_y: the line of action, where the
+# detector listens
 CRACKED = FaultLabel("root_fracture", 0)  # a cracked tooth, its stage in the twin's terms unknown
 
 
@@ -51,7 +55,13 @@ def description(pair: OutsidePair) -> str:
 
 def noise_rms(pair: OutsidePair, snr_db: float) -> float:
     """[m/s^2] the noise's at ``snr_db`` under the healthy signal's RMS."""
-    return float(np.std(transmission_error_acceleration(pair, 2.0, 0.0, RATE))) * 10 ** (-snr_db / 20)
+    return healthy_rms(pair) * 10 ** (-snr_db / 20)
+
+
+@functools.lru_cache(maxsize=4)
+def healthy_rms(pair: OutsidePair) -> float:
+    """[m/s^2] the healthy signal's RMS, over 2 s: once per pair and process, whatever the noise levels."""
+    return float(np.std(transmission_error_acceleration(pair, 2.0, 0.0, RATE)))
 
 
 def write_recording(path: Path, pair: OutsidePair, stiffness_loss: float, seconds: float, noise: float,
@@ -63,7 +73,7 @@ def write_recording(path: Path, pair: OutsidePair, stiffness_loss: float, second
     from std_msgs.msg import String
 
     from drivetrain_bags.bag import BagWriter
-    from drivetrain_ros import streams, topics
+    from drivetrain_ros import streams
 
     signal = transmission_error_acceleration(pair, seconds, stiffness_loss, RATE)
     signal += np.random.default_rng(seed).normal(0.0, noise, signal.shape)
@@ -104,8 +114,7 @@ def evaluate_seed(snr_db: float, seed: int, out: Path, pair: OutsidePair = Outsi
     directory.mkdir(parents=True)
     write_recording(directory / "healthy", pair, 0.0, HEALTHY_SECONDS, noise, 1000 * seed)
     learned = replay(str(directory / "healthy"), declare_healthy=DECLARED_WINDOWS)
-    judged_after = [r for r in learned.reports if r["verdict"] != "no_data"]
-    entry = {"healthy": rates(judged_after, FaultLabel()), "learned": learned.baseline is not None, "faults": {},
+    entry = {"healthy": rates(learned.reports, FaultLabel()), "learned": learned.baseline is not None, "faults": {},
              "problems": list(learned.bag.problems)}
     for k, loss in enumerate(LOSSES):
         bag = directory / f"cracked_{1000 * loss:g}"
@@ -120,7 +129,7 @@ def verdict_counts(reports: list[dict]) -> dict[str, int]:
     """How often each verdict (a fault with its type) was given."""
     counts: dict[str, int] = {}
     for r in reports:
-        name = r["verdict"] if r["verdict"] != "fault" else f"fault: {r['fault_type'] or 'type undetermined'}"
+        name = r["verdict"] if r["verdict"] != VerdictKind.FAULT.value else f"fault: {r['fault_type']}"
         counts[name] = counts.get(name, 0) + 1
     return counts
 
@@ -161,23 +170,18 @@ def write_report(results: dict, path: Path, seconds: float, pair: OutsidePair) -
 
 
 def summary_lines(results: dict) -> list[str]:
-    def spread(values: list[float]) -> str:
-        values = [v for v in values if v == v]
-        if not values:
-            return "- (no window judged)"
-        return f"{percent(min(values))}-{percent(max(values))} % (mean {percent(sum(values) / len(values))} %)"
-
     out = []
     for snr in SNRS_DB:
         entries = [e for (level, _), e in results.items() if level == snr]
         out.append(f"- At {snr:g} dB SNR, false alarms on the healthy recordings: "
-                   f"{spread([e['healthy']['detected'] for e in entries])} of the judged windows (target for another "
-                   "machine: <= 2 %).")
+                   f"{rate_spread([e['healthy']['detected'] for e in entries])} of the judged windows (target for "
+                   "another machine: <= 2 %).")
         for loss in LOSSES:
+            faults = [e["faults"][loss] for e in entries]
             out.append(f"  - The cracked tooth at {100 * loss:g} % stiffness loss: detected in "
-                       f"{spread([e['faults'][loss]['detected'] for e in entries])} of the judged windows, typed a "
-                       f"root fracture in {spread([e['faults'][loss]['typed'] for e in entries])}, another type "
-                       f"named in {spread([e['faults'][loss]['mistyped'] for e in entries])}.")
+                       f"{rate_spread([f['detected'] for f in faults])} of the judged windows, typed a root fracture "
+                       f"in {rate_spread([f['typed'] for f in faults])}, another type named in "
+                       f"{rate_spread([f['mistyped'] for f in faults])}.")
     return out
 
 
