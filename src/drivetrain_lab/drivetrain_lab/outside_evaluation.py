@@ -16,6 +16,7 @@ from __future__ import annotations
 import argparse
 import functools
 import math
+import shutil
 import time
 from pathlib import Path
 
@@ -23,7 +24,7 @@ import numpy as np
 
 from drivetrain_ros import topics
 from fault_detector_node.labels import FaultLabel, VerdictKind
-from fault_detector_node.replay import DEFAULT_CHANNEL
+from fault_detector_node.replay import DEFAULT_CHANNEL, replay
 from fault_detector_node.tooth_trend import DECLARED_WINDOWS
 
 from .fleet import add_cluster_arguments, dask_client
@@ -103,10 +104,6 @@ def write_recording(path: Path, pair: OutsidePair, stiffness_loss: float, second
 def evaluate_seed(snr_db: float, seed: int, out: Path, pair: OutsidePair = OutsidePair()) -> dict:
     """The healthy recording of noise seed ``seed`` at ``snr_db`` declared and judged, and each cracked one judged
     against its baseline: {"healthy": rates, "learned": bool, "faults": {loss: rates}, "wall_s": float}."""
-    import shutil
-
-    from fault_detector_node.replay import replay
-
     started = time.perf_counter()
     noise = noise_rms(pair, snr_db)
     directory = out / f"snr_{snr_db:g}_seed_{seed}"
