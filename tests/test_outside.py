@@ -8,6 +8,7 @@ from scipy.integrate import solve_ivp
 from scipy.signal import resample_poly
 
 from drivetrain_lab import outside_model
+from drivetrain_lab.machine_evaluation import ALARMS
 from drivetrain_lab.outside_evaluation import CHANNEL, CRACKED, RATE, description, noise_rms, write_recording
 from drivetrain_lab.outside_model import OutsidePair, transmission_error_acceleration
 from drivetrain_ros import topics
@@ -20,7 +21,6 @@ from fault_detector_node.replay import replay
 
 PAIR = OutsidePair()
 DECLARED = 30  # windows: enough for the tooth trend's 5- and 10-window horizons
-ALARMS = (VerdictKind.FAULT.value, VerdictKind.UNDETERMINED.value)
 
 
 def test_the_pair_s_published_values_give_its_frequencies():
@@ -38,10 +38,7 @@ def test_the_fixed_step_integration_agrees_with_scipy_s_adaptive_runge_kutta(los
     fine = RATE * outside_model.OVERSAMPLING
     dropped = int(round(outside_model.SETTLE * fine))
     instants = np.arange(1, dropped + int(round(seconds * fine)) + 1) * (wn / fine)  # [-] after each sample's steps
-    turn = 2 * math.pi * PAIR.teeth / PAIR.mesh_frequency
-    stiffness, errors = np.array(PAIR.stiffness_harmonics), np.array(PAIR.error_harmonics)
-    args = (PAIR.mesh_frequency, PAIR.damping_ratio, PAIR.mean_force, stiffness, errors, loss, turn,
-            PAIR.crack_angle / 360 * turn, PAIR.crack_duration)
+    args = outside_model.equation_arguments(PAIR, loss)
     accel = outside_model._acceleration.py_func
 
     solution = solve_ivp(lambda t, y: (y[1], accel(t, y[0], y[1], *args)), (0.0, instants[-1]), (0.0, 0.0),

@@ -75,16 +75,21 @@ def transmission_error_acceleration(pair: OutsidePair, seconds: float, stiffness
     tooth's peak stiffness loss ``stiffness_loss`` (0: healthy; the workflow's crack: 0.13)."""
     if not 0.0 <= stiffness_loss < 1.0:
         raise ValueError(f"a stiffness loss is in [0, 1), got {stiffness_loss}")
-    wn = pair.natural_frequency
     fine = rate * OVERSAMPLING
-    step = wn / fine / STEPS_PER_SAMPLE  # [-] non-dimensional time
-    turn = 2 * math.pi * pair.teeth / pair.mesh_frequency  # [-] non-dimensional time of one turn
+    step = pair.natural_frequency / fine / STEPS_PER_SAMPLE  # [-] non-dimensional time
     dropped = int(round(SETTLE * fine))
-    accel = _integrate(dropped + int(round(seconds * fine)), STEPS_PER_SAMPLE, step, pair.mesh_frequency,
-                       pair.damping_ratio, pair.mean_force, np.asarray(pair.stiffness_harmonics, dtype=np.float64),
-                       np.asarray(pair.error_harmonics, dtype=np.float64), stiffness_loss, turn,
-                       pair.crack_angle / 360.0 * turn, pair.crack_duration)
+    accel = _integrate(dropped + int(round(seconds * fine)), STEPS_PER_SAMPLE, step,
+                       *equation_arguments(pair, stiffness_loss))
     return resample_poly(accel[dropped:], 1, OVERSAMPLING) * pair.acceleration_scale
+
+
+def equation_arguments(pair: OutsidePair, stiffness_loss: float) -> tuple:
+    """The non-dimensional equation's parameters after (tau, x, x') in ``_acceleration``'s order: Omega, zeta,
+    F_m, k_1..3, e_1..3, the loss, a turn's and the crack's start and length in non-dimensional time."""
+    turn = 2 * math.pi * pair.teeth / pair.mesh_frequency
+    return (pair.mesh_frequency, pair.damping_ratio, pair.mean_force,
+            np.asarray(pair.stiffness_harmonics, dtype=np.float64), np.asarray(pair.error_harmonics, dtype=np.float64),
+            stiffness_loss, turn, pair.crack_angle / 360.0 * turn, pair.crack_duration)
 
 
 @numba.njit(cache=True, error_model="numpy")
