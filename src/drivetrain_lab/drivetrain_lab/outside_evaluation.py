@@ -28,10 +28,9 @@ from fault_detector_node.replay import DEFAULT_CHANNEL, replay
 from fault_detector_node.tooth_trend import DECLARED_WINDOWS
 
 from .fleet import add_cluster_arguments, dask_client
-from .machine_evaluation import percent, rate_spread, rates
+from .machine_evaluation import ROOT, percent, rate_spread, rates
 from .outside_model import OVERSAMPLING, SETTLE, STEPS_PER_SAMPLE, OutsidePair, transmission_error_acceleration
 
-ROOT = Path(__file__).resolve().parents[3]  # the repository's, from the source tree (the build links to it)
 RATE = 20000.0  # [Hz] the recorded acceleration's, as the twin's accelerometers
 SPEED_RATE = 1000.0  # [Hz] the speed stream's, as motor_node's
 SNRS_DB = (20.0, 10.0)  # the healthy signal's power over the noise's: the level, and ten times the noise
