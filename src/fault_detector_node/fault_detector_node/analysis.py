@@ -24,7 +24,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 from scipy import signal
 
-from .spectrum import AmplitudeSpectrum, amplitude_spectrum
+from .spectrum import AmplitudeSpectrum, amplitude_spectrum, median
 
 MIN_WINDOW_SAMPLES = 16
 MIN_REVOLUTIONS = 2  # per window: the TSA averages whole revolutions, and one is no average
@@ -217,7 +217,7 @@ def entry_transient_deficit(tsa: np.ndarray, teeth: int, window: tuple[float, fl
     """
     per_tooth = tsa.shape[0] // teeth
     pitches = tsa.reshape(teeth, per_tooth)
-    size = np.abs(tsa - np.tile(np.median(pitches, axis=0), teeth))
+    size = np.abs(tsa - np.tile(median(pitches, axis=0), teeth))
     peak = int(np.argmax(size))
     # the impact starts when the next tooth enters mesh; its largest swing may come a few samples later
     before = (peak - np.arange(per_tooth // 4, -1, -1)) % tsa.shape[0]
@@ -261,20 +261,32 @@ def sideband_levels_db(spectrum: AmplitudeSpectrum, centre: float, fr: float, or
                        above: float = 0.0) -> dict[int, float]:
     """Levels of the lines centre + k f_r (k = +-1 ... +-orders) relative to the line at centre [dB]: those above
     ``above`` [Hz] and below the spectrum's top frequency (a line outside the spectrum has no level)."""
-    reference = spectrum.line(centre)
+    lines = sideband_lines(spectrum, centre, fr, orders, above)
+    return dict(zip(lines, 20.0 * np.log10(np.fromiter(lines.values(), float, len(lines)) / spectrum.line(centre))))
+
+
+def sideband_lines(spectrum: AmplitudeSpectrum, centre: float, fr: float, orders: int,
+                   above: float = 0.0) -> dict[int, float]:
+    """The lines centre + k f_r (k = -1, +1, ... -orders, +orders) above ``above`` [Hz] and below the spectrum's top
+    frequency, each by its order k."""
     top = spectrum.frequencies[-1]
-    return {sign * k: 20.0 * np.log10(spectrum.line(centre + sign * k * fr) / reference)
-            for k in range(1, orders + 1) for sign in (-1, 1) if above < centre + sign * k * fr < top}
+    keys = [k for order in range(1, orders + 1) for k in (-order, order) if above < centre + k * fr < top]
+    return dict(zip(keys, spectrum.lines(np.array([centre + k * fr for k in keys], dtype=float))))
 
 
 def local_floor(spectrum: AmplitudeSpectrum, fm: float, fr: float, orders: int) -> float:
     """Median amplitude between the lines around f_m (every f_m + k f_r line and its lobe excluded), or around any
     other centre line fm (the motor current's supply line)."""
-    f = spectrum.frequencies
-    band = np.abs(f - fm) <= (orders + 1) * fr
+    half_width = (orders + 1) * fr
+    # the bins of the band and one more either side, to which the band's own test is put (the whole spectrum's
+    # thousands of bins would be tested for the few dozen in it)
+    near = slice(max(int((fm - half_width) / spectrum.resolution) - 1, 0),
+                 max(int((fm + half_width) / spectrum.resolution) + 2, 0))
+    f = spectrum.frequencies[near]
+    band = np.abs(f - fm) <= half_width
     distance_to_line = np.abs((f - fm) / fr - np.round((f - fm) / fr)) * fr
-    between = spectrum.amplitudes[band & (distance_to_line > 5 * spectrum.resolution)]
-    return float(np.median(between)) if between.size else float("nan")  # sidebands closer than the lobes
+    between = spectrum.amplitudes[near][band & (distance_to_line > 5 * spectrum.resolution)]
+    return float(median(between)) if between.size else float("nan")  # sidebands closer than the lobes
 
 
 COMB_SEARCH = 0.03  # [-] the comb sum's best f_r is sought within this relative distance of the given one
@@ -301,7 +313,7 @@ class SpeedFit:
 
 def speed_fit(spectrum: AmplitudeSpectrum, fr: float, teeth: int, orders: int) -> SpeedFit:
     """The ``SpeedFit`` of shaft frequency ``fr`` in ``spectrum`` (a pinion of ``teeth``, sidebands to ``orders``)."""
-    reference = max(float(np.median(spectrum.amplitudes)), 1e-300)
+    reference = max(float(median(spectrum.amplitudes)), 1e-300)
     harmonics = np.arange(1, max(int((spectrum.frequencies[-1] - (orders + 1) * fr) // (teeth * fr)), 1) + 1)
 
     decibels = 20.0 * np.log10(spectrum.nearby_lines / reference + 1e-300)  # once for the many lookups
@@ -320,7 +332,7 @@ def speed_fit(spectrum: AmplitudeSpectrum, fr: float, teeth: int, orders: int) -
     counts_from = max(COMB_LINE_DB, float(levels.max()) - COMB_RANGE_DB)
     sums = np.clip(comb(candidates[:, None] * (harmonics * teeth)[None, :]) - counts_from, 0.0, None).sum(axis=1)
     # a line is read by its largest bin within one: the sum is flat over a plateau, whose middle is the estimate
-    best = float(np.median(candidates[sums >= sums.max() - 1e-9])) if sums.max() > 0 else fr
+    best = float(median(candidates[sums >= sums.max() - 1e-9])) if sums.max() > 0 else fr
     counting = harmonics[levels > counts_from]
     highest = counting.max() if counting.size else 1
     return SpeedFit(best_db=float(levels.max()), over_halfway_db=float(np.mean(levels[top] - halfway[top])),
@@ -370,12 +382,9 @@ def analyse_window(samples: np.ndarray, sample_rate: float, shaft_frequency: flo
     mesh_line = spectrum.line(fm)
     noise = local_floor(spectrum, fm, fr, orders)
     floor = noise * 10 ** (settings.floor_margin_db / 20)
-    extent = 0
-    for k in range(1, orders + 1):
-        if min(spectrum.line(fm - k * fr), spectrum.line(fm + k * fr)) > floor:
-            extent = k
-        else:
-            break
+    ks = np.arange(1, orders + 1)
+    over = np.minimum(spectrum.lines(fm - ks * fr), spectrum.lines(fm + ks * fr)) > floor
+    extent = int(np.argmin(over)) if not over.all() else orders  # the sidebands over the floor on both sides
     f1 = settings.pole_pairs * fr
     inverter = tuple((spectrum.peak_frequency(settings.carrier_frequency + s * 3 * f1, 8),
                       spectrum.line(settings.carrier_frequency + s * 3 * f1, 8)) for s in (-1, 1)
@@ -394,7 +403,7 @@ def analyse_window(samples: np.ndarray, sample_rate: float, shaft_frequency: flo
         time_domain_features(samples, fr, source), mesh_frequency=fm, mesh_level=mesh_line,
         second_mesh_level=spectrum.line(2 * fm) if 2 * fm < sample_rate / 2 else float("nan"),
         sideband_levels_db=levels, second_sideband_levels_db=second, sideband_extent=extent,
-        sidebands_exceed_mesh=max(spectrum.line(fm + k * fr) for k in levels) > mesh_line,
+        sidebands_exceed_mesh=max(sideband_lines(spectrum, fm, fr, orders).values()) > mesh_line,
         mesh_above_floor_db=20.0 * np.log10(mesh_line / noise),
         inverter_lines=inverter, fm4=fourth_moment_ratio(difference),
         na4=fourth_moment_ratio(residual, baseline.residual_variance if baseline else None),

@@ -25,7 +25,7 @@ from .baseline import FeatureBaseline, MachineBaseline, learn_machine_baseline
 from .classifier import FaultClassifier, Verdict
 from .current_signature import CurrentSignature, current_signature
 from .labels import VerdictKind
-from .order_tracking import order_tracked
+from .order_tracking import AngleGrid, angle_grid
 from .tooth_change import CHANGE_THRESHOLD, ToothChange, tooth_change
 from .tooth_trend import Departure, ToothSignatures, ToothTrend, pinion_turns, signature
 
@@ -118,6 +118,26 @@ class SpeedHistory(StreamHistory):
 
     def __init__(self, keep: float = 30.0, max_blocks: int = 12000):
         super().__init__("speed", keep, max_blocks)
+        self._grid: tuple = (None, None)  # (what it was asked for, the last AngleGrid or ValueError)
+
+    def add(self, block) -> str:
+        self._grid = (None, None)
+        return super().add(block)
+
+    def angle_grid(self, t0: float, t1: float, n: int, sample_rate: float) -> AngleGrid:
+        """The ``order_tracking.AngleGrid`` of the window of ``n`` samples at ``sample_rate`` over [t0, t1) from
+        the speed samples covering it: the last one asked for is kept until the next block, since every channel
+        of a stream asks for the same. ValueError where the shaft does not turn forward over the window."""
+        key = (t0, t1, n, sample_rate)
+        if self._grid[0] != key:
+            times, speeds = self.samples(t0, t1)
+            try:
+                self._grid = (key, angle_grid(n, sample_rate, t0, times, speeds))
+            except ValueError as error:
+                self._grid = (key, error)
+        if isinstance(self._grid[1], ValueError):
+            raise self._grid[1]
+        return self._grid[1]
 
     def shaft_frequency(self, t0: float, t1: float) -> float | None:
         """Mean shaft frequency [Hz] over [t0, t1), if the speed samples cover most of it."""
@@ -471,7 +491,7 @@ class WindowMonitor:
                 break
             samples = self._buffer[:n]
             fr = speed.shaft_frequency(t0, t1)
-            event = self._analyse(samples, start, n, fr, lambda: speed.samples(t0, t1))
+            event = self._analyse(samples, start, n, fr, lambda: speed.angle_grid(t0, t1, n, self.rate))
             covered = current.window(t0, t1) if current is not None else None
             if covered is not None and event.report[0].shaft_frequency > 0:
                 event.current = current_signature(*covered, event.report[0].shaft_frequency)
@@ -480,22 +500,23 @@ class WindowMonitor:
             self._buffer_start += step
         return events
 
-    def _order_tracked(self, samples: np.ndarray, start: int, speed_samples) -> tuple | None:
+    def _order_tracked(self, samples: np.ndarray, grid) -> tuple | None:
         """The window's features, signals and (resampled samples, mean shaft frequency) in orders (resampled at
-        equal shaft angles), or None where the speed stream cannot give them."""
-        times, speeds = speed_samples()
+        equal shaft angles, at the ``AngleGrid`` ``grid()`` gives), or None where the speed stream cannot give
+        them."""
         try:
-            resampled, fr = order_tracked(samples, self.rate, start / self.rate, times, speeds)
+            tracked = grid()
+            resampled, fr = tracked.resample(samples), tracked.mean_frequency
             features, signals = analyse_window(resampled, self.rate, fr, self.settings, self.baseline)
         except (ValueError, Unanalysable):
             return None
         return dataclasses.replace(features, shaft_frequency_source=ORDER_TRACKED), signals, (resampled, fr)
 
-    def _analyse(self, samples: np.ndarray, start: int, n: int, fr: float | None, speed_samples) -> MonitorEvent:
+    def _analyse(self, samples: np.ndarray, start: int, n: int, fr: float | None, grid) -> MonitorEvent:
         # Where the speed stream covers the window, the window is taken in orders: its speed may change (a ramp, a
         # fluctuating load) without smearing the lines. Elsewhere it is judged only at a steady speed, told by
         # the signal's own estimate holding from the last window.
-        tracked = self._order_tracked(samples, start, speed_samples) if fr is not None else None
+        tracked = self._order_tracked(samples, grid) if fr is not None else None
         if tracked is not None:
             features, signals, analysed = tracked
             self._last_fr, why = features.shaft_frequency, ""

@@ -8,6 +8,8 @@ speed (spectrum, sidebands, TSA, phase portrait) applies unchanged.
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 
@@ -25,7 +27,35 @@ def order_tracked(samples: np.ndarray, sample_rate: float, start: float, speed_t
     there are samples, and the window's mean shaft frequency [Hz]: the resampled window is the signal of a shaft
     turning steadily at that frequency, sampled at ``sample_rate``. ValueError for a shaft that does not turn
     forward over the window."""
-    n = samples.shape[0]
+    grid = angle_grid(samples.shape[0], sample_rate, start, speed_times, speeds)
+    return grid.resample(samples), grid.mean_frequency
+
+
+@dataclass(frozen=True)
+class AngleGrid:
+    """Where a window's equal shaft angles fall among its samples, and the four-point Lagrange cubic's factors
+    there (``angle_grid``): what every channel sampled at the same instants is resampled with."""
+
+    index: np.ndarray  # the second of the four samples each equal angle is interpolated from
+    offset: np.ndarray  # [samples] the equal angle's place after it
+    below: np.ndarray  # offset - 1
+    above: np.ndarray  # offset - 2
+    outer: np.ndarray  # offset (offset - 1)
+    inner: np.ndarray  # (offset + 1)(offset - 2)
+    mean_frequency: float  # [Hz] the window's mean shaft frequency
+
+    def resample(self, samples: np.ndarray) -> np.ndarray:
+        """``samples`` at the equal angles: the Lagrange cubic through the four nearest samples (the first or last
+        four at the ends)."""
+        i, u, below, above = self.index, self.offset, self.below, self.above
+        a, b, c, d = samples[i - 1], samples[i], samples[i + 1], samples[i + 2]
+        # the four Lagrange weights -u(u-1)(u-2)/6, (u+1)(u-1)(u-2)/2, -(u+1)u(u-2)/2, (u+1)u(u-1)/6, factored
+        return self.outer * (d * (u + 1.0) - a * above) / 6.0 + self.inner * (b * below - c * u) / 2.0
+
+
+def angle_grid(n: int, sample_rate: float, start: float, speed_times: np.ndarray, speeds: np.ndarray) -> AngleGrid:
+    """The ``AngleGrid`` of a window of ``n`` samples taken at ``sample_rate`` from time ``start``, resampled to as
+    many equal shaft-angle increments over the window. ValueError for a shaft that does not turn forward over it."""
     times = start + np.arange(n) / sample_rate
     angle = shaft_angle(times, speed_times, speeds)
     if not np.all(np.diff(angle) > 0):
@@ -36,16 +66,7 @@ def order_tracked(samples: np.ndarray, sample_rate: float, start: float, speed_t
     # low-pass it: 0.3 % off a mesh line 40 samples a period long, a fifth off one at a quarter of the rate).
     mean_frequency = angle[-1] / (2 * np.pi * (times[-1] - times[0]))
     position = np.interp(np.linspace(0.0, angle[-1], n), angle, np.arange(n, dtype=np.float64))
-    return cubic_at(samples, position), float(mean_frequency)
-
-
-def cubic_at(samples: np.ndarray, position: np.ndarray) -> np.ndarray:
-    """``samples`` at fractional indices ``position`` (within [0, len - 1]): the Lagrange cubic through the
-    four nearest samples (the first or last four at the ends)."""
-    i = np.clip(np.floor(position).astype(np.int64), 1, samples.shape[0] - 3)
+    i = np.clip(np.floor(position).astype(np.int64), 1, n - 3)
     u = position - i
-    a, b, c, d = samples[i - 1], samples[i], samples[i + 1], samples[i + 2]
-    # the four Lagrange weights -u(u-1)(u-2)/6, (u+1)(u-1)(u-2)/2, -(u+1)u(u-2)/2, (u+1)u(u-1)/6, factored
     below, above = u - 1.0, u - 2.0
-    outer, inner = u * below, (u + 1.0) * above
-    return outer * (d * (u + 1.0) - a * above) / 6.0 + inner * (b * below - c * u) / 2.0
+    return AngleGrid(i, u, below, above, u * below, (u + 1.0) * above, float(mean_frequency))

@@ -60,7 +60,19 @@ class AmplitudeSpectrum:
         """Median level in [f - half_width, f + half_width] outside +-exclude of f: the local noise floor."""
         distance = np.abs(self.frequencies - frequency)
         band = (distance <= half_width) & (distance > exclude)
-        return float(np.median(self.amplitudes[band]))
+        return float(median(self.amplitudes[band]))
+
+
+def median(values: np.ndarray, axis: int = -1):
+    """``np.median`` of finite ``values`` (at least one along ``axis``), the same to the bit without the general
+    function's checks, which cost several times the partition of the short arrays the analysis takes a few
+    medians of every window."""
+    values = np.asarray(values)
+    k = values.shape[axis] // 2
+    if values.shape[axis] % 2:
+        return np.take(np.partition(values, k, axis=axis), k, axis=axis)
+    middle = np.partition(values, (k - 1, k), axis=axis)
+    return (np.take(middle, k - 1, axis=axis) + np.take(middle, k, axis=axis)) / 2.0
 
 
 @functools.lru_cache(maxsize=16)

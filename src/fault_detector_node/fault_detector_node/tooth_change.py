@@ -21,6 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .spectrum import median
 from .tooth_trend import span_energies
 
 MIN_TURNS = 5  # either side of a split: fewer turns average too little of the noise away
@@ -94,12 +95,12 @@ def tooth_change(turns: np.ndarray, pinion_teeth: int) -> ToothChange | None:
                          where=spread > 0)  # splits x spans
     split_of = np.argmax(contrast, axis=0)
     peak = contrast[split_of, np.arange(pinion_teeth)]
-    median = float(np.median(peak))
-    if not median > 0:
+    middle = float(median(peak))
+    if not middle > 0:
         return ToothChange(0.0, 0.5, False)
     changed = int(np.argmax(peak))
     split = int(split_of[changed])
     # each part's departure at the changed span from the mesh pattern, against its median span
     parts = span_energies(np.stack([before[split], after[split]]), pinion_teeth)
-    departs = parts[:, changed] / np.maximum(np.median(parts, axis=1), 1e-300)
-    return ToothChange(float(peak[changed] / median - 1.0), float(splits[split] / count), bool(departs[1] > departs[0]))
+    departs = parts[:, changed] / np.maximum(median(parts, axis=1), 1e-300)
+    return ToothChange(float(peak[changed] / middle - 1.0), float(splits[split] / count), bool(departs[1] > departs[0]))

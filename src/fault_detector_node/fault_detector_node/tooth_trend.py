@@ -33,6 +33,7 @@ from functools import cached_property
 import numpy as np
 
 from .labels import FaultLabel
+from .spectrum import median
 
 SEPARATION_ROUNDS = 4  # alternating averages over the two shafts (exact to 1e-4 of the wheel's part in 4)
 ALIGNMENT_UPSAMPLING = 8  # the alignment's grid: eighths of a sample, then a parabola through the peak
@@ -140,14 +141,24 @@ def span_energies(deviation: np.ndarray, pinion_teeth: int) -> np.ndarray:
     """The energy of ``deviation`` (one turn along its last axis) over each SPAN adjacent pitches, by the first
     of them."""
     energy = (deviation.reshape(*deviation.shape[:-1], pinion_teeth, -1) ** 2).sum(axis=-1)
-    return sum(np.roll(energy, -j, axis=-1) for j in range(SPAN))
+    spans = energy.copy()
+    for j in range(1, SPAN):
+        spans[..., :-j] += energy[..., j:]
+        spans[..., -j:] += energy[..., :j]
+    return spans
 
 
 def departure(deviation: np.ndarray, pinion_teeth: int) -> float:
     """The largest energy of ``deviation`` over SPAN adjacent pitches, over the median such energy."""
-    spans = span_energies(deviation, pinion_teeth)
-    median = float(np.median(spans))
-    return float(spans.max() / median) if median > 0 else 0.0
+    return float(departures_of(deviation[np.newaxis], pinion_teeth)[0])
+
+
+def departures_of(deviations: np.ndarray, pinion_teeth: int) -> np.ndarray:
+    """``departure`` of each row of ``deviations``."""
+    spans = span_energies(deviations, pinion_teeth)
+    middle = median(spans, axis=-1)
+    largest = spans.max(axis=-1)
+    return np.divide(largest, middle, out=np.zeros_like(middle), where=middle > 0)
 
 
 def signature(deviation: np.ndarray, pinion_teeth: int) -> np.ndarray:
@@ -384,14 +395,12 @@ class ToothTrend:
         template = self.template_at(shaft_frequency)
         self._deviations.append(aligned(average, template) - template)
         recent = np.array(self._deviations)
-        found = []
-        for i, (horizon, threshold) in enumerate(self.baseline.thresholds):
-            if i and recent.shape[0] < horizon:
-                break
-            span = recent[-horizon:]
-            mean = span.mean(axis=0)
-            found.append(Departure(departure(weighted(mean, self._weights), self.pinion_teeth), threshold, horizon,
-                                   span.shape[0], mean))
+        read = [(horizon, threshold) for i, (horizon, threshold) in enumerate(self.baseline.thresholds)
+                if not i or recent.shape[0] >= horizon]
+        means = np.array([recent[-horizon:].mean(axis=0) for horizon, _ in read])
+        departures = departures_of(weighted(means, self._weights), self.pinion_teeth)
+        found = [Departure(float(d), threshold, horizon, min(horizon, recent.shape[0]), mean)
+                 for (horizon, threshold), d, mean in zip(read, departures, means)]
         return max(found, key=lambda d: d.departure / d.threshold)
 
     @property
