@@ -154,6 +154,26 @@ def test_the_trend_reports_the_horizon_that_stands_highest_over_its_threshold():
     assert {strict_long.add(departing, FR).horizon for _ in range(long)} == {short}
 
 
+def test_a_departure_s_shape_is_taken_from_its_windows_at_the_latest_one_s_speed():
+    template = mesh(POINTS)
+    slow, fast = tooth_departure(POINTS, ZP, 6, 2.3, 0.8), tooth_departure(POINTS, ZP, 6, 3.4, 0.8)
+    speeds = [FR, 1.1 * FR] * HORIZONS[0]  # a sweep: the ringing changes with speed
+    trend = ToothTrend(ToothBaseline(tuple(template), ((HORIZONS[0], 1e-3),), 1), ZP)
+    found = [trend.add(template + 0.2 * (slow if fr == FR else fast), fr) for fr in speeds + [FR]][-1]
+    assert found.windows == HORIZONS[0] and found.shape_windows == HORIZONS[0] // 2 + 1
+    shape = signature(found.deviation, ZP)
+    assert similarity(shape, signature(slow, ZP)) > 0.99 > 0.9 > similarity(shape, signature(fast, ZP))
+    typed = tooth_verdict(Verdict(VerdictKind.HEALTHY, "", 0, 1.0, 0.5, "healthy"), found,
+                          signatures_of(("root_fracture_2", 2.3, 0.8), ("flank_fracture_2", 3.4, 0.8)), ZP)
+    assert (typed.fault_type, typed.stage) == ("root_fracture", 2)
+    assert f"its shape from the {HORIZONS[0] // 2 + 1} of them at this speed" in typed.summary
+    steady = ToothTrend(ToothBaseline(tuple(template), ((HORIZONS[0], 1e-3),), 1), ZP)
+    last = [steady.add(template + 0.2 * slow, FR) for _ in speeds][-1]
+    assert last.shape_windows == last.windows and "at this speed" not in tooth_verdict(
+        Verdict(VerdictKind.HEALTHY, "", 0, 1.0, 0.5, "healthy"), last,
+        signatures_of(("root_fracture_2", 2.3, 0.8), ("flank_fracture_2", 3.4, 0.8)), ZP).summary
+
+
 def test_a_departure_s_signature_is_its_shape_wherever_the_tooth_and_whatever_its_size_or_machine():
     one = signature(tooth_departure(POINTS, ZP, 4, 2.3, 0.8), ZP)
     assert one.shape == (SIGNATURE_PITCHES * SIGNATURE_POINTS,) and np.linalg.norm(one) == pytest.approx(1.0)

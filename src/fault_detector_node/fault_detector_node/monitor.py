@@ -320,6 +320,8 @@ def tooth_verdict(verdict: Verdict, found: Departure, signatures: ToothSignature
         return verdict
     evidence = (f"a tooth departs from this machine's healthy average ({found.departure:.1f} > "
                 f"{found.threshold:.1f} over the last {found.windows} windows)")
+    shape = "" if found.shape_windows in (None, found.windows) else \
+        f", its shape from the {found.shape_windows} of them at this speed"
     if signatures is not None:
         match = signatures.match(signature(found.deviation, pinion_teeth))
         if match.similarity >= signatures.threshold:
@@ -328,7 +330,7 @@ def tooth_verdict(verdict: Verdict, found: Departure, signatures: ToothSignature
                            verdict.healthy_distance,
                            f"{label.fault_type} stage {label.stage} by its tooth's departure, {match.similarity:.2f} "
                            f"alike the calibration's {label} (the most alike {match.other_type} "
-                           f"{match.other_similarity:.2f}); {evidence}; the features: {verdict.summary}")
+                           f"{match.other_similarity:.2f}{shape}); {evidence}; the features: {verdict.summary}")
     if verdict.verdict is not VerdictKind.HEALTHY:
         return verdict
     return Verdict(VerdictKind.UNDETERMINED, "", 0, float(min(1.0, 1.0 - found.threshold / (2 * found.departure))),

@@ -356,8 +356,11 @@ class Departure:
     threshold: float
     horizon: int  # [windows]
     windows: int  # the windows it was averaged over (fewer than the horizon only for the shortest)
-    # the average departure over them, unweighted: its shape is matched against the tooth signatures
+    # the average departure, unweighted, of those of them at the latest window's speed (within SPEED_SPAN in all:
+    # every one at a steady speed): its shape is matched against the tooth signatures, which are calibrated at
+    # steady speeds, while a departure's shape changes with speed as the healthy average does (``ToothBaseline``)
     deviation: np.ndarray = field(default=None, compare=False, repr=False)
+    shape_windows: int | None = None  # the windows ``deviation`` averages (None: every one of ``windows``)
 
     @property
     def departs(self) -> bool:
@@ -374,10 +377,12 @@ class ToothTrend:
         self._speeds = np.array(baseline.declared_speeds)
         self._weights = np.array(baseline.order_weights) if baseline.order_weights else None
         self._deviations: deque = deque(maxlen=max(h for h, _ in baseline.thresholds))
+        self._window_speeds: deque = deque(maxlen=self._deviations.maxlen)  # [Hz] each deviation's window's
 
     def clear(self) -> None:
         """Start the averages again (the stream broke, or a window could not be judged)."""
         self._deviations.clear()
+        self._window_speeds.clear()
 
     def template_at(self, shaft_frequency: float) -> np.ndarray:
         """The machine's healthy pinion average at ``shaft_frequency`` [Hz]; beyond the declared speeds, the average
@@ -394,13 +399,19 @@ class ToothTrend:
         differences)."""
         template = self.template_at(shaft_frequency)
         self._deviations.append(aligned(average, template) - template)
+        self._window_speeds.append(shaft_frequency)
         recent = np.array(self._deviations)
+        at_speed = np.abs(np.array(self._window_speeds) - shaft_frequency) <= 0.5 * SPEED_SPAN * shaft_frequency
         read = [(horizon, threshold) for i, (horizon, threshold) in enumerate(self.baseline.thresholds)
                 if not i or recent.shape[0] >= horizon]
         means = np.array([recent[-horizon:].mean(axis=0) for horizon, _ in read])
         departures = departures_of(weighted(means, self._weights), self.pinion_teeth)
-        found = [Departure(float(d), threshold, horizon, min(horizon, recent.shape[0]), mean)
-                 for (horizon, threshold), d, mean in zip(read, departures, means)]
+        found = []
+        for (horizon, threshold), d, mean in zip(read, departures, means):
+            near = at_speed[-horizon:]
+            shape = mean if near.all() else recent[-horizon:][near].mean(axis=0)
+            found.append(Departure(float(d), threshold, horizon, min(horizon, recent.shape[0]), shape,
+                                   int(near.sum())))
         return max(found, key=lambda d: d.departure / d.threshold)
 
     @property
