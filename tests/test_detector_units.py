@@ -130,6 +130,42 @@ def test_a_window_at_a_fault_class_gets_its_type_and_stage():
         assert verdict.summary.startswith(f"{label.fault_type} stage {label.stage}; distance")
 
 
+def test_the_packaged_model_carries_its_calibrated_teeth_and_tooth_signatures_and_a_bare_model_neither():
+    import json
+
+    from fault_detector_node.classifier import DEFAULT_MODEL
+    from fault_detector_node.tooth_trend import ToothSignatures
+
+    packaged = FaultClassifier.load()
+    saved = json.loads(DEFAULT_MODEL.read_text())
+    assert packaged.calibrated_teeth == (21, 57) == tuple(saved["calibrated_teeth"])
+    assert packaged.tooth_signatures == ToothSignatures.from_dict(saved["tooth_signatures"])
+    bare = fit_model()
+    assert bare.calibrated_teeth is None and bare.tooth_signatures is None
+
+
+def test_a_machine_s_offset_from_the_calibration_s_healthy_is_taken_out_before_its_fault_is_typed():
+    from fault_detector_node.baseline import FeatureBaseline
+
+    classifier = fit_model()
+    model = fitted()
+    # a machine whose healthy windows read every sideband 20 dB over the calibration's healthy gear: its flank
+    # fracture then reads the sidebands of a root fracture, and only its own offset tells the two apart
+    offset = np.array([20.0, 20.0, 0, 0, 0, 0, 0, 0, 0])
+    scale = np.array(model["scale"])
+    own_mean = np.concatenate([classifier.healthy_mean, [0.0]]) + offset / scale
+    machine = FeatureBaseline(FEATURE_NAMES, tuple(own_mean), tuple(map(tuple, model["healthy_covariance"])),
+                              (0.9 * FR, 1.1 * FR))
+    flank = np.array(CENTRES["flank_fracture_2"], dtype=float)
+    as_calibrated = classifier.classify(features_of(flank))
+    on_machine = classifier.classify(features_of(flank + offset), machine)
+    assert (on_machine.verdict, on_machine.fault_type, on_machine.stage) == (VerdictKind.FAULT, "flank_fracture", 2)
+    assert on_machine.confidence == pytest.approx(as_calibrated.confidence, rel=1e-9)
+    assert on_machine.healthy_distance == pytest.approx(as_calibrated.healthy_distance, rel=1e-9)
+    # judged against the calibration's healthy gear, the same window is a root fracture
+    assert classifier.classify(features_of(flank + offset)).fault_type == "root_fracture"
+
+
 def test_between_two_types_the_type_is_undetermined_and_between_two_stages_the_stage():
     classifier = fit_model()
     between_types = 0.5 * (np.array(CENTRES["root_fracture_2"]) + np.array(CENTRES["flank_fracture_2"]))
@@ -708,18 +744,19 @@ def test_a_machine_s_own_comb_contrast_is_its_declared_windows_lowest_less_a_mar
 
 @pytest.mark.parametrize("f0, rise", [(20.0, 8.0), (28.0, -8.0)])  # [Hz], [Hz/s]: 40 % faster, 29 % slower
 def test_order_tracking_of_a_chirp_gives_the_steady_signal_of_its_mean_speed(f0, rise):
-    from fault_detector_node.order_tracking import order_tracked
+    from fault_detector_node.order_tracking import angle_grid
 
     t = np.arange(20000) / RATE
     angle = 2 * math.pi * (f0 * t + 0.5 * rise * t ** 2)
     signal = np.sin(21 * angle) + 0.3 * np.cos(7 * angle)
     speed_t = np.arange(0.0, 1.001, 0.001)
-    resampled, mean = order_tracked(signal, RATE, 0.0, speed_t, 2 * math.pi * (f0 + rise * speed_t))
+    grid = angle_grid(signal.shape[0], RATE, 0.0, speed_t, 2 * math.pi * (f0 + rise * speed_t))
+    resampled, mean = grid.resample(signal), grid.mean_frequency
     assert mean == pytest.approx(f0 + 0.5 * rise * t[-1], rel=1e-9)
     steady = 2 * math.pi * mean * t
     np.testing.assert_allclose(resampled, np.sin(21 * steady) + 0.3 * np.cos(7 * steady), atol=1e-4)
     with pytest.raises(ValueError, match="^the shaft does not turn forward over the whole window$"):
-        order_tracked(signal, RATE, 0.0, speed_t, np.zeros_like(speed_t))
+        angle_grid(signal.shape[0], RATE, 0.0, speed_t, np.zeros_like(speed_t))
 
 
 def test_declaring_the_machine_healthy_learns_its_baseline_from_the_next_windows_and_judges_against_it():

@@ -296,18 +296,18 @@ EXPLANATIONS: dict[str, dict[str, str]] = {
         **_same(BOUNDARY, "x.GearExchange._count_copies#12"),
     },
     "order_tracking": _same("equivalent: np.interp converts the integer sample indices to floats itself",
-                            "x_order_tracked#50", "x_order_tracked#52"),
+                            "x_angle_grid#48", "x_angle_grid#50"),
     "classifier": {
         **_same("equivalent: numpy takes a falsy rowvar as False", "x_fit#27", "x_fit#71"),
         "x_fit#47": "equivalent: upper-case einsum subscripts name the same contraction",
         "x.FaultClassifier.__init__#68": "equivalent: float('INF') is infinity",
-        **_same(BOUNDARY, "x.FaultClassifier.classify#5", "x.FaultClassifier.classify#66",
-                "x.FaultClassifier.classify#115"),
-        "x.FaultClassifier.classify#25": "equivalent: 1 - distance / (2 threshold) never exceeds 1",
-        "x.FaultClassifier.classify#75": "equivalent: the slice keeps the first two of at most two types with "
+        **_same(BOUNDARY, "x.FaultClassifier.classify#8", "x.FaultClassifier.classify#74",
+                "x.FaultClassifier.classify#123"),
+        "x.FaultClassifier.classify#28": "equivalent: 1 - distance / (2 threshold) never exceeds 1",
+        "x.FaultClassifier.classify#83": "equivalent: the slice keeps the first two of at most two types with "
                                          "posterior in the tests; three types are named only when all three are "
                                          "close, which the summary does not print beyond two",
-        "x.FaultClassifier.classify#119": "equivalent: the summary names two stages; three are listed only for "
+        "x.FaultClassifier.classify#127": "equivalent: the summary names two stages; three are listed only for "
                                           "a type with three stages close together, which no fitted model here has",
     },
     "monitor": {

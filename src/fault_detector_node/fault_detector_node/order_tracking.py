@@ -21,16 +21,6 @@ def shaft_angle(times: np.ndarray, speed_times: np.ndarray, speeds: np.ndarray) 
     return np.concatenate([[0.0], np.cumsum(steps)])
 
 
-def order_tracked(samples: np.ndarray, sample_rate: float, start: float, speed_times: np.ndarray,
-                  speeds: np.ndarray) -> tuple[np.ndarray, float]:
-    """``samples`` (taken at ``sample_rate`` from time ``start``) at equal shaft-angle increments, as many as
-    there are samples, and the window's mean shaft frequency [Hz]: the resampled window is the signal of a shaft
-    turning steadily at that frequency, sampled at ``sample_rate``. ValueError for a shaft that does not turn
-    forward over the window."""
-    grid = angle_grid(samples.shape[0], sample_rate, start, speed_times, speeds)
-    return grid.resample(samples), grid.mean_frequency
-
-
 @dataclass(frozen=True)
 class AngleGrid:
     """Where a window's equal shaft angles fall among its samples, and the four-point Lagrange cubic's factors
