@@ -7,6 +7,7 @@
   <maintainer email="maintainers@drivetrain-twin.dev">drivetrain-twin maintainers</maintainer>
   <license>Apache-2.0</license>
 
+  <exec_depend>drivetrain_description</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-numba</exec_depend>

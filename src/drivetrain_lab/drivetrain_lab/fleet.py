@@ -52,7 +52,7 @@ from pathlib import Path
 import yaml
 
 MEMORY_LIMIT = "2GiB"  # per worker: Dask pauses and then restarts a worker that grows past it
-SOURCE_PACKAGES = ("drivetrain_model", "fault_detector_node")
+SOURCE_PACKAGES = ("drivetrain_description", "drivetrain_model", "fault_detector_node")
 
 
 class SweepError(ValueError):

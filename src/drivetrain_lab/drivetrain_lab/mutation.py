@@ -64,6 +64,10 @@ TARGETS = [
     Target("drivetrain_model", "mesh_stiffness.py", STIFFNESS_TESTS),
     Target("drivetrain_model", "parameters.py", ("tests/test_model_parameters.py",)),
     Target("drivetrain_model", "description.py", ("tests/test_description.py",)),
+    Target("drivetrain_description", "files.py", (
+        "tests/test_description_files.py", "tests/test_description.py",
+        "tests/test_machines.py::test_the_detector_reads_a_description_based_on_another_as_the_simulator_does",
+        "tests/test_machines.py::test_the_detector_reads_a_partial_description_file_with_the_paper_s_values_for_the_rest")),
     Target("drivetrain_model", "sampling.py", ("tests/test_sampling.py",)),
     Target("drivetrain_model", "exchange.py", ("tests/test_exchange.py",)),
     Target("drivetrain_model", "inverter.py", ("tests/test_kernels.py",), plain_python=True),
@@ -276,7 +280,7 @@ EXPLANATIONS: dict[str, dict[str, str]] = {
         "x__value#41": "equivalent: the items of a described tuple are numbers, which take no base value",
         **_same("equivalent: unreachable, every field type of the described dataclasses is handled above",
                 "x__value#70"),
-        "x_parse#26": "equivalent: the only leading character to strip is the root's '.', and field names are "
+        "x_parse#46": "equivalent: the only leading character to strip is the root's '.', and field names are "
                       "lower case, so stripping X's too strips nothing more",
         "x__check_cracks#3": "equivalent: the root crack's cases refuse no geometry its dataclass takes "
                              "(RootCrackGeometry checks its own ranges), so its stage 1 adds no check",

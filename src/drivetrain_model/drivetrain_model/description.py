@@ -17,6 +17,8 @@ from pathlib import Path
 
 import yaml
 
+from drivetrain_description.files import BASED_ON, base_of, description_file, read_mapping, yaml11_number
+
 from .faults import (ALL_FAULTS, Fault, FaultType, FlankFractureGeometry, InteriorFatigueGeometry, RootCrackGeometry,
                      meshing_cases)
 from .geometry import ToothProfile
@@ -96,26 +98,11 @@ def _value(hint, value, path: str, base):
             raise DescriptionError(f"{path}: expected a whole number, got {value!r}")
         return value
     if hint is float:
-        number = _yaml11_float(value)
+        number = yaml11_number(value)
         if isinstance(number, bool) or not isinstance(number, (int, float)) or not math.isfinite(number):
             raise DescriptionError(f"{path}: expected a finite number (SI units), got {value!r}")
         return float(number)
     raise DescriptionError(f"{path}: a field of type {hint!r} cannot be described")  # pragma: no cover
-
-
-def _yaml11_float(value):
-    """``value``, or the number a string spells: YAML 1.1 (PyYAML) reads 5.0e8, without the exponent's sign, as
-    a string."""
-    if isinstance(value, str):
-        try:
-            return float(value)
-        except ValueError:
-            return value
-    return value
-
-
-BASED_ON = "based_on"  # the top-level key naming the machine whose values the fields left out keep
-MAX_BASES = 8  # machines a description may stand on, one on another
 
 
 def parse(text: str, source: str = "description", _bases: tuple[str, ...] = (),
@@ -123,23 +110,15 @@ def parse(text: str, source: str = "description", _bases: tuple[str, ...] = (),
     """The description in YAML ``text``; ``source`` names it in errors. A ``based_on`` machine (a preset's name,
     or a file's path, relative to ``directory``, the describing file's, or else the working directory) is read
     first, with its own base before it."""
+    chain = _bases + (source,)
     try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as error:
-        raise DescriptionError(f"{source}: not YAML ({str(error).splitlines()[0]})") from None
-    data = {} if data is None else data
+        data = read_mapping(text, source)
+        name = base_of(data, source, chain, directory)
+    except ValueError as error:
+        raise DescriptionError(str(error)) from None
     base = DrivetrainDescription()
-    if isinstance(data, dict) and BASED_ON in data:
-        data = dict(data)
-        name = data.pop(BASED_ON)
-        if not isinstance(name, str) or not name:
-            raise DescriptionError(f"{source}: {BASED_ON}: expected a preset's name or a file, got {name!r}")
-        chain = _bases + (source,)
-        if directory is not None and Path(name).suffix and not Path(name).is_absolute():
-            name = str(directory / name)
-        if name in chain or len(chain) > MAX_BASES:
-            raise DescriptionError(f"{source}: {BASED_ON}: {' -> '.join(chain + (name,))} does not end in a machine "
-                                   "described without a base")
+    if name is not None:
+        data = {key: value for key, value in data.items() if key != BASED_ON}
         try:
             base = load(name, chain)
         except DescriptionError as error:
@@ -169,11 +148,10 @@ def _check_cracks(description: DrivetrainDescription) -> None:
 
 def load(name_or_path: str, _bases: tuple[str, ...] = ()) -> DrivetrainDescription:
     """A packaged preset by name (``paper``) or a description file by path."""
-    path = Path(name_or_path)
-    if not path.suffix and (PRESETS / f"{name_or_path}.yaml").exists():
-        path = PRESETS / f"{name_or_path}.yaml"
-    if not path.is_file():
-        raise DescriptionError(f"{name_or_path}: neither a preset ({', '.join(preset_names())}) nor a file")
+    try:
+        path = description_file(name_or_path, PRESETS)
+    except ValueError as error:
+        raise DescriptionError(str(error)) from None
     return parse(path.read_text(), str(name_or_path), _bases, path.parent)
 
 

@@ -14,16 +14,15 @@ import dataclasses
 from dataclasses import dataclass
 from pathlib import Path
 
-import yaml
 from ament_index_python.packages import PackageNotFoundError, get_package_share_directory
+
+from drivetrain_description.files import BASED_ON, base_of, description_file, read_mapping, yaml11_number
 
 from .analysis import AnalysisSettings
 
 PRESET_PACKAGE = "drivetrain_model"  # whose share/<package>/presets holds the packaged descriptions
 TSA_POINTS_PER_TOOTH = 48  # the time-synchronous average's samples per pinion pitch
 SHAFT_RANGE = (8.0 / 30.0, 40.0 / 30.0)  # [-] of the synchronous speed at the rated supply
-BASED_ON = "based_on"  # the description's key naming the machine whose values the fields left out keep
-MAX_BASES = 8  # machines a description may stand on, one on another
 
 
 @dataclass(frozen=True)
@@ -62,13 +61,10 @@ def preset_directory() -> Path | None:
 
 def read_nameplate(name_or_path: str, _bases: tuple[str, ...] = ()) -> Nameplate:
     """The nameplate of a packaged preset (by name) or of a description file; ValueError says why not."""
-    path = Path(name_or_path)
-    presets = preset_directory()
-    if not path.suffix and presets is not None and (presets / f"{name_or_path}.yaml").is_file():
-        path = presets / f"{name_or_path}.yaml"
-    if not path.is_file():
-        known = ", ".join(sorted(p.stem for p in presets.glob("*.yaml"))) if presets else "none installed"
-        raise ValueError(f"drivetrain {name_or_path}: neither a preset ({known}) nor a file")
+    try:
+        path = description_file(name_or_path, preset_directory())
+    except ValueError as error:
+        raise ValueError(f"drivetrain {error}") from None
     return nameplate_of(path.read_text(), f"drivetrain {name_or_path}", _bases + (name_or_path,), path.parent)
 
 
@@ -77,22 +73,12 @@ def nameplate_of(text: str, source: str = "drivetrain description", _bases: tupl
     """The nameplate in a description's YAML ``text`` (a file's, or the one a bag holds); ``source`` names it in
     errors. A ``based_on`` file is found relative to ``directory`` (the describing file's), or else the working
     directory."""
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as error:
-        raise ValueError(f"{source}: not YAML ({str(error).splitlines()[0]})") from None
+    data = read_mapping(text, source)
+    base_name = base_of(data, source, _bases, directory)
     base = Nameplate()
-    if isinstance(data, dict) and BASED_ON in data:
-        name = data[BASED_ON]
-        if not isinstance(name, str) or not name:
-            raise ValueError(f"{source}: {BASED_ON}: expected a preset's name or a file, got {name!r}")
-        if directory is not None and Path(name).suffix and not Path(name).is_absolute():
-            name = str(directory / name)
-        if name in _bases or len(_bases) > MAX_BASES:
-            raise ValueError(f"{source}: {BASED_ON}: {' -> '.join(_bases + (name,))} does not end in a machine "
-                             "described without a base")
+    if base_name is not None:
         try:
-            base = read_nameplate(name, _bases)
+            base = read_nameplate(base_name, _bases)
         except ValueError as error:
             raise ValueError(f"{source}: {BASED_ON}: {error}") from None
     values = {}
@@ -102,11 +88,7 @@ def nameplate_of(text: str, source: str = "drivetrain description", _bases: tupl
             node = node.get(key) if isinstance(node, dict) else None
         if node is None:
             continue
-        if isinstance(node, str):  # YAML 1.1 (PyYAML) reads 5.0e3, without the exponent's sign, as a string
-            try:
-                node = float(node)
-            except ValueError:
-                pass
+        node = yaml11_number(node)
         kind = type(getattr(Nameplate, name))
         if isinstance(node, bool) or not isinstance(node, (int, float)) or (kind is int and node != int(node)):
             raise ValueError(f"{source}: {'.'.join(keys)}: expected a number, got {node!r}")
