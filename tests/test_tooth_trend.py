@@ -5,10 +5,11 @@ import pytest
 from fault_detector_node.classifier import Verdict
 from fault_detector_node.labels import FaultLabel, VerdictKind
 from fault_detector_node.monitor import tooth_verdict
-from fault_detector_node.tooth_trend import (HORIZONS, MARGIN, SIGNATURE_PITCHES, SIGNATURE_POINTS, SPAN, Departure,
-                                             ToothBaseline, ToothSignatures, ToothTrend, aligned, departure,
-                                             learn_tooth_baseline, learnable, order_weights, pinion_average,
-                                             signature, similarity, speed_weights, template_of, weighted)
+from fault_detector_node.tooth_trend import (HORIZONS, MARGIN, SIGNATURE_PITCHES, SIGNATURE_POINTS, SPAN,
+                                             SPEED_BANDWIDTH, SPEED_SPAN, Departure, ToothBaseline, ToothSignatures,
+                                             ToothTrend, aligned, departure, departures_of, learn_tooth_baseline,
+                                             learnable, order_weights, pinion_average, pinion_turns, signature,
+                                             similarity, span_energies, speed_weights, template_of, weighted)
 from helpers.pinion import PER_PITCH, POINTS, ZP, ZW, mesh, shaft_pattern, tooth_departure, window
 
 FR = 29.6  # [Hz] the shaft frequency the windows are judged at
@@ -125,9 +126,12 @@ def test_a_tooth_baseline_needs_enough_windows_and_round_trips():
         ToothBaseline.from_dict(dict(baseline.to_dict(), thresholds=[[5, 0.0]]))
 
 
-def test_a_horizon_s_threshold_is_the_margin_over_its_worst_declared_span_against_the_others():
+@pytest.mark.parametrize("odd", [None, 0, -1])
+def test_a_horizon_s_threshold_is_the_margin_over_its_worst_declared_span_against_the_others(odd):
     pinion = mesh(POINTS) + 0.3 * shaft_pattern(POINTS, 8)
     averages = healthy_averages(3 * HORIZONS[0] + 2, 0.4, pinion, 0.2 * shaft_pattern(PER_PITCH * ZW, 9), seed=8)
+    if odd is not None:  # one declared window with a tooth of its own: the worst span is the first or the last
+        averages[odd] = averages[odd] + 0.5 * tooth_departure(POINTS, ZP, 7, 3.0, 1.0)
     baseline = learn_tooth_baseline(averages, ZP)
     template = template_of(averages)
     deviations = [aligned(a, template) for a in averages]
@@ -217,12 +221,12 @@ def test_the_most_alike_templates_vote_so_that_one_odd_template_does_not_name_th
 
 
 @pytest.mark.parametrize("change, reason", [
-    (lambda d: d.pop("threshold"), "incomplete"), (lambda d: d.update(threshold=1.5), "threshold is in"),
+    (lambda d: d.pop("threshold"), r"incomplete or malformed \(KeyError: 'threshold'\)$"), (lambda d: d.update(threshold=1.5), "threshold is in"),
     (lambda d: d.update(labels=["root_fracture_2", "root_fracture_3"]), "labelled finite templates"),
     (lambda d: d.update(labels=["root_fracture_2", "crack_9"]), "malformed"),
     (lambda d: d["templates"][0].__setitem__(3, float("nan")), "finite"),
     (lambda d: d.update(labels=["root_fracture_2", "root_fracture_3"], templates=d["templates"][:2]),
-     "two fault types")])
+     r"\(ValueError: tooth signatures need templates of at least two fault types\)$")])
 def test_damaged_tooth_signatures_are_refused_with_the_reason(change, reason):
     data = signatures_of(("root_fracture_2", 2.3, 0.8), ("root_fracture_3", 2.3, 1.6),
                          ("flank_fracture_2", 3.1, 0.8)).to_dict()
@@ -316,10 +320,12 @@ def test_order_weights_follow_the_healthy_spread_s_bands_and_stop_at_its_median(
     spectrum = np.fft.rfft(noise, axis=-1)
     spectrum[:, 200:260] *= 10.0  # a resonance's band: 100 times the power
     spectrum[:, 400:] *= 0.01  # orders the healthy windows hardly hold
+    spectrum[:, :30] *= 10.0  # a band from the lowest order: its edge smoothed over the band reflected
     weights = order_weights(np.fft.irfft(spectrum, POINTS, axis=-1), ZP)
     assert np.sqrt(np.mean(weights ** 2)) == pytest.approx(1.0)
     flat = np.median(weights[60:180])
     assert weights[225:235].max() < 0.12 * flat  # a tenth, as the amplitude is ten times
+    assert weights[:8].max() < 0.12 * flat
     assert np.allclose(weights[430:], flat, rtol=0.1)  # floored: not raised over the flat spread's
     assert np.array_equal(weighted(noise[0], None), noise[0])
 
@@ -341,3 +347,175 @@ def test_damaged_declared_averages_are_refused():
     steady = baseline.to_dict()
     del steady["declared_averages"], steady["declared_speeds"]
     assert ToothBaseline.from_dict(steady).declared_averages == ()  # one average at any speed
+
+
+def test_the_trend_weighs_each_order_as_its_baseline_says_and_keeps_its_longest_horizon_s_windows():
+    template = mesh(POINTS)
+    departing = template + 0.3 * tooth_departure(POINTS, ZP, 6, 2.3, 0.8)
+    weights = np.linspace(0.2, 1.8, POINTS // 2 + 1)
+    trend = ToothTrend(ToothBaseline(tuple(template), ((HORIZONS[0], 1.0), (HORIZONS[-1], 1.0)), 1,
+                                     order_weights=tuple(weights)), ZP)
+    found = [trend.add(departing, FR) for _ in range(HORIZONS[-1] + 10)][-1]
+    deviation = aligned(departing, template) - template
+    assert found.departure == pytest.approx(departure(weighted(deviation, weights), ZP), rel=1e-9)
+    assert found.departure != pytest.approx(departure(deviation, ZP), rel=1e-3)  # the weights matter here
+    assert trend.windows == HORIZONS[-1]
+
+
+def test_a_departure_s_shape_takes_the_windows_within_half_the_speed_span_of_the_latest_one():
+    template = mesh(POINTS)
+    departing = template + 0.2 * tooth_departure(POINTS, ZP, 6, 2.3, 0.8)
+    trend = ToothTrend(ToothBaseline(tuple(template), ((HORIZONS[0], 1e-3),), 1), ZP)
+    inside, outside = 0.8 * SPEED_SPAN / 2, 1.6 * SPEED_SPAN / 2
+    for offset in (outside, inside, -inside, -outside, 0.0):
+        found = trend.add(departing, FR * (1 + offset))
+    assert found.windows == HORIZONS[0] and found.shape_windows == 3
+
+
+def test_speed_weights_are_a_gaussian_of_the_bandwidth_and_the_mean_where_one_speed_is_in_reach():
+    bandwidth = SPEED_BANDWIDTH * FR
+    weights = speed_weights(FR, np.array([FR - bandwidth, FR, FR + bandwidth]))  # symmetric: the kernel itself
+    assert weights[0] / weights[1] == pytest.approx(np.exp(-0.5), rel=1e-12) and weights[2] == pytest.approx(weights[0])
+    assert weights.sum() == pytest.approx(1.0)
+    assert np.array_equal(speed_weights(FR, np.full(4, FR)), np.full(4, 0.25))  # one speed: the windows' mean
+
+
+def test_span_energies_sum_each_pitch_with_the_next_round_the_turn():
+    deviation = np.zeros(POINTS)
+    deviation[-1], deviation[0] = 2.0, 1.0  # the last pitch's energy 4, the first's 1
+    expected = np.zeros(ZP)
+    expected[-2], expected[-1], expected[0] = 4.0, 5.0, 1.0
+    assert np.array_equal(span_energies(deviation, ZP), expected)
+    assert np.array_equal(span_energies(np.stack([deviation, 2 * deviation]), ZP), np.stack([expected, 4 * expected]))
+
+
+def test_a_silent_average_departs_by_nothing_and_aligns_to_nothing():
+    silent, meshing = departures_of(np.stack([np.zeros(POINTS), mesh(POINTS)]), ZP)
+    assert silent == 0.0 and meshing == pytest.approx(1.0)  # every span of a mesh pattern alike
+    assert np.array_equal(aligned(np.zeros(POINTS), mesh(POINTS)), np.zeros(POINTS))
+    assert np.array_equal(signature(np.zeros(POINTS), ZP), np.zeros(SIGNATURE_PITCHES * SIGNATURE_POINTS))
+    quiet = 1e-3 * mesh(POINTS)  # scaled to the template, however small the vibration
+    assert np.allclose(aligned(0.5 * quiet, quiet), quiet, atol=1e-12)
+
+
+def test_a_signature_is_centred_on_its_departing_span():
+    deviation = np.zeros(POINTS)
+    deviation[5 * PER_PITCH:7 * PER_PITCH] = 1.0  # pitches 5 and 6: the span that departs starts at 5
+    shape = signature(deviation, ZP)
+    lead = (SIGNATURE_PITCHES - SPAN) // 2
+    inside = np.arange(lead * SIGNATURE_POINTS, (lead + SPAN) * SIGNATURE_POINTS)
+    assert np.all(shape[inside] > 0) and np.all(np.delete(shape, inside) == 0)
+
+
+def test_fewer_samples_than_a_wheel_turn_are_the_pinion_s_turns_as_they_are():
+    short = np.arange(2 * POINTS, dtype=float)  # two pinion turns, under one turn of the 57-tooth wheel
+    assert np.array_equal(pinion_turns(short, POINTS, ZP, ZW), short.reshape(2, POINTS))
+
+
+def test_tooth_signatures_keep_their_votes_name_the_type_with_the_most_and_refuse_what_is_out_of_range():
+    departing = signature(tooth_departure(POINTS, ZP, 9, 3.1, 0.8), ZP)
+    shapes = (("root_fracture_2", 2.3, 0.8), ("root_fracture_3", 3.0, 0.8), ("flank_fracture_2", 3.1, 0.8),
+              ("flank_fracture_3", 3.15, 0.8))
+    known = signatures_of(*shapes)
+    voting = ToothSignatures(known.labels, known.templates, 1.0, votes=len(shapes))  # every template votes
+    found = voting.match(departing)
+    assert found.label.fault_type == "flank_fracture"  # by the votes' similarity, not by the types' names
+    assert found.other_type == "root_fracture"
+    assert found.other_similarity == pytest.approx(similarity(departing, np.array(known.templates[1])))
+    assert ToothSignatures.from_dict(voting.to_dict()) == voting and voting.to_dict()["votes"] == len(shapes)
+    saved = voting.to_dict()
+    del saved["votes"]
+    assert ToothSignatures.from_dict(saved).votes == 1
+    for threshold in (0.0, -0.1):
+        with pytest.raises(ValueError, match="threshold is in"):
+            ToothSignatures(known.labels, known.templates, threshold)
+    with pytest.raises(ValueError, match="labelled finite templates"):
+        ToothSignatures(known.labels, tuple(t[:-1] for t in known.templates), 0.8)  # all of another length
+
+
+@pytest.mark.parametrize("change, message", [
+    (dict(speed_terms=[[0.1]]), "the baseline's tooth average follows the speed by polynomial terms, which this "
+                                "detector does not read: declare the healthy period again"),
+    (dict(template=[1.0, float("nan"), 3.0]), "the baseline's tooth average holds non-finite values, or no horizon "
+                                              "with a positive threshold"),
+    (dict(declared_averages=[[0.1, 0.2, 0.3], [0.2, 0.3, 0.4]], declared_speeds=[]),
+     "the baseline's declared averages are not finite averages of its length, one for each of at least two "
+     "positive shaft frequencies"),
+    (dict(order_weights=[1.0]), "the baseline's order weights are not 2 positive finite weights, one for each order "
+                                "of its average"),
+    (dict(template=[1.0, 2.0, 3.0, 4.0], order_weights=[1.0]), "the baseline's order weights are not 3 positive "
+                                                               "finite weights, one for each order of its average"),
+    (dict(windows="many"), "the baseline's tooth average is incomplete or malformed (ValueError: invalid literal for "
+                           "int() with base 10: 'many')")])
+def test_a_damaged_tooth_baseline_is_refused_with_its_reason(change, message):
+    data = dict(ToothBaseline((1.0, 2.0, 3.0), ((5, 2.5),), 120).to_dict(), **change)
+    with pytest.raises(ValueError) as refused:
+        ToothBaseline.from_dict(data)
+    assert str(refused.value) == message
+
+
+def test_a_tooth_baseline_takes_any_whole_horizon_positive_threshold_and_speed_and_weights_of_its_orders():
+    baseline = ToothBaseline((1.0, 2.0, 3.0), ((1, 0.5),), 120, ((0.1, 0.2, 0.3), (0.2, 0.3, 0.4)), (0.5, 0.7),
+                             (1.0, 2.0))
+    assert ToothBaseline.from_dict(baseline.to_dict()) == baseline
+    bare = baseline.to_dict()
+    for key in ("declared_averages", "declared_speeds", "order_weights"):
+        del bare[key]
+    assert ToothBaseline.from_dict(bare) == ToothBaseline((1.0, 2.0, 3.0), ((1, 0.5),), 120)
+
+
+def test_over_a_sweep_a_horizon_s_threshold_judges_each_span_against_the_others_at_its_speeds():
+    horizon = HORIZONS[0]
+    speeds = FR * (1 + 0.08 * np.sin(np.arange(3 * horizon + 2) / 2))
+    averages = swept_averages(speeds, 0.3, seed=23)
+    averages[-1] = averages[-1] + 0.5 * tooth_departure(POINTS, ZP, 4, 2.3, 0.8)  # the last span the worst
+    baseline = learn_tooth_baseline(averages, ZP, list(speeds))
+    template = np.array(baseline.template)
+    onto = np.array([aligned(a, template) for a in averages])
+    weights = order_weights(onto - np.array([speed_weights(f, speeds) for f in speeds]) @ onto, ZP)
+    assert np.allclose(baseline.order_weights, weights, rtol=1e-12)
+
+    def others(first: int) -> np.ndarray:
+        return np.array([speed_weights(f, speeds, slice(first, first + horizon))
+                         for f in speeds[first:first + horizon]]) @ onto
+
+    worst = max(departure(weighted((onto[i:i + horizon] - others(i)).mean(axis=0), weights), ZP)
+                for i in range(len(averages) - horizon + 1))
+    assert baseline.thresholds == ((horizon, pytest.approx(MARGIN * worst, rel=1e-9)),)
+
+
+def test_a_sweep_declared_below_1_hz_is_learnt_as_the_same_sweep_faster():
+    # the regression reads each speed relative to the declared mean: a slow shaft's sweep is the same sweep
+    horizon = HORIZONS[0]
+    speeds = FR * (1 + 0.08 * np.sin(np.arange(3 * horizon + 2) / 2))
+    averages = swept_averages(speeds, 0.3, seed=23)
+    fast = learn_tooth_baseline(averages, ZP, list(speeds))
+    slow = learn_tooth_baseline(averages, ZP, list(speeds / 50.0))
+    assert len(slow.declared_averages) == len(averages) and max(slow.declared_speeds) < 1.0
+    assert np.allclose(slow.declared_averages, fast.declared_averages, rtol=0, atol=1e-12)
+    (h_slow, t_slow), = slow.thresholds
+    (h_fast, t_fast), = fast.thresholds
+    assert h_slow == h_fast and t_slow == pytest.approx(t_fast, rel=1e-9)
+
+
+def test_weighting_scales_each_order_of_a_turn_by_its_weight():
+    angle = 2 * np.pi * np.arange(POINTS) / POINTS
+    weights = np.linspace(0.5, 2.0, POINTS // 2 + 1)
+    deviation = np.cos(3 * angle) + 0.5 * np.sin(40 * angle)
+    expected = weights[3] * np.cos(3 * angle) + 0.5 * weights[40] * np.sin(40 * angle)
+    assert np.allclose(weighted(deviation, weights), expected, atol=1e-12)
+    assert np.allclose(weighted(np.stack([deviation, 2 * deviation]), weights), [expected, 2 * expected], atol=1e-12)
+
+
+def test_order_weights_of_a_silent_or_a_quiet_machine():
+    assert np.array_equal(order_weights(np.zeros((4, POINTS)), ZP), np.ones(POINTS // 2 + 1))
+    rng = np.random.default_rng(22)
+    spectrum = np.fft.rfft(rng.standard_normal((200, POINTS)), axis=-1)
+    spectrum[:, 200:260] *= 10.0
+    spectrum[:, :15] *= 10.0  # a band at the lowest orders, where the smoothing reflects the spectrum
+    loud = order_weights(np.fft.irfft(spectrum, POINTS, axis=-1), ZP)
+    quiet = order_weights(1e-3 * np.fft.irfft(spectrum, POINTS, axis=-1), ZP)
+    assert np.allclose(quiet, loud, rtol=1e-9)  # the weights are of the spread's shape, not of its size
+    flat = np.median(loud[60:180])
+    assert 0.08 * flat < loud[225:235].min() and loud[225:235].max() < 0.12 * flat  # the inverse root of the power
+    assert loud[0] == pytest.approx(loud[5], rel=0.1)
