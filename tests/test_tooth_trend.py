@@ -221,7 +221,8 @@ def test_the_most_alike_templates_vote_so_that_one_odd_template_does_not_name_th
 
 
 @pytest.mark.parametrize("change, reason", [
-    (lambda d: d.pop("threshold"), r"incomplete or malformed \(KeyError: 'threshold'\)$"), (lambda d: d.update(threshold=1.5), "threshold is in"),
+    (lambda d: d.pop("threshold"), r"incomplete or malformed \(KeyError: 'threshold'\)$"),
+    (lambda d: d.update(threshold=1.5), "threshold is in"),
     (lambda d: d.update(labels=["root_fracture_2", "root_fracture_3"]), "labelled finite templates"),
     (lambda d: d.update(labels=["root_fracture_2", "crack_9"]), "malformed"),
     (lambda d: d["templates"][0].__setitem__(3, float("nan")), "finite"),
