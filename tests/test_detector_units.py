@@ -364,6 +364,8 @@ def test_a_report_has_exactly_the_fields_of_the_fault_report_message():
     assert list(message.sideband_levels_db) == pytest.approx(
         [events[1].report[0].sideband_levels_db[k] for k in message.sideband_orders])
     assert message.shaft_frequency == pytest.approx(FR) and message.mesh_frequency == pytest.approx(21 * FR)
+    assert not events[1].unjudged and message.healthy_distance == events[1].report[1].healthy_distance
+    assert message.healthy_distance_threshold == classifier.threshold
     assert set(fields) == set(FaultReport.get_fields_and_field_types()) - {"header"}
 
 

@@ -44,6 +44,13 @@ float64 na4
 # Occupied phase-portrait area relative to the healthy baseline [-].
 float64 phase_area_ratio
 
+# The window's features' Mahalanobis distance from the healthy class (the calibration's healthy gear, or this
+# machine's declared healthy windows) [-], and the distance over which the features call the window faulty [-];
+# NaN without a verdict. A window is a fault where either this distance or the tooth departure below exceeds its
+# threshold.
+float64 healthy_distance
+float64 healthy_distance_threshold
+
 # The largest departure of one or two pinion pitches from this machine's own healthy average, over the last
 # windows, relative to the median pitches' departure [-], and the departure its baseline takes as a fault [-];
 # NaN before the machine has been declared healthy.

@@ -43,11 +43,12 @@ CLASSES = [str(label(f)) for f in ALL_FAULTS]
 PREDICTED = CLASSES + [f"{t}_?" for t in sorted(FAULT_TYPES)] + ["undetermined"]
 
 
-def predicted_label(verdict) -> str:
-    if verdict.verdict is VerdictKind.HEALTHY:
+def predicted_label(kind: VerdictKind, fault_type: str, stage: int) -> str:
+    """A verdict as the confusion matrices' columns name it: a class, a type without its stage, or undetermined."""
+    if kind is VerdictKind.HEALTHY:
         return HEALTHY
-    if verdict.verdict is VerdictKind.FAULT:
-        return str(FaultLabel(verdict.fault_type, verdict.stage)) if verdict.stage else f"{verdict.fault_type}_?"
+    if kind is VerdictKind.FAULT:
+        return str(FaultLabel(fault_type, stage)) if stage else f"{fault_type}_?"
     return "undetermined"
 
 
@@ -58,7 +59,7 @@ def point_rows(point) -> tuple[list, float, list]:
     classifier = FaultClassifier.load()
     recordings = record(point)
     peak = {str(label(r.fault)): r.peak_mesh_force for r in recordings}
-    rows = [(str(true), predicted_label(verdict), snr, features)
+    rows = [(str(true), predicted_label(verdict.verdict, verdict.fault_type, verdict.stage), snr, features)
             for snr in NOISE_DB for seed in SEEDS
             for true, features, verdict in featurize(recordings, snr, seed, classifier)]
     current_rows = []
@@ -76,6 +77,21 @@ def point_rows(point) -> tuple[list, float, list]:
     levels = {str(label(r.fault)): [first_pair_db(s) for s in current_windows(r, 0.0, None)] for r in realistic}
     current_rows += rise_rows(levels, max(levels[HEALTHY]), REALISTIC, f"{REALISTIC} ")
     return rows, peak["interior_fatigue_2"] / peak["root_fracture_4"], current_rows
+
+
+def confusion_matrix(pairs) -> np.ndarray:
+    """Window counts by true class (rows, CLASSES) and verdict (columns, PREDICTED) of (true, predicted) pairs."""
+    confusion = np.zeros((len(CLASSES), len(PREDICTED)), dtype=int)
+    for true, predicted in pairs:
+        confusion[CLASSES.index(true), PREDICTED.index(predicted)] += 1
+    return confusion
+
+
+def confusion_table(confusion: np.ndarray) -> list[str]:
+    """A confusion matrix as a markdown table, the classes no window is of left out."""
+    lines = ["| true \\ verdict | " + " | ".join(PREDICTED) + " |", "|---" * (len(PREDICTED) + 1) + "|"]
+    return lines + [f"| {cls} | " + " | ".join(str(v) for v in confusion[i]) + " |"
+                    for i, cls in enumerate(CLASSES) if confusion[i].any()]
 
 
 def rise_rows(levels: dict, reference: float, noise, prefix: str = "") -> list:
@@ -261,9 +277,7 @@ def write_report(rows, impact_ratios, current_rows, seconds):
                  f"{min(impact_ratios):.2f}-{max(impact_ratios):.2f} times TRF 4's over these operating points.")
     lines.append("")
     lines += current_section(current_rows)
-    confusion = np.zeros((len(CLASSES), len(PREDICTED)), dtype=int)
-    for true, predicted, _, _ in rows:
-        confusion[CLASSES.index(true), PREDICTED.index(predicted)] += 1
+    confusion = confusion_matrix((true, predicted) for true, predicted, _, _ in rows)
     fig, ax = plt.subplots(figsize=(10, 8))
     shares = confusion / confusion.sum(axis=1, keepdims=True)
     ax.imshow(shares, cmap="Blues", vmin=0, vmax=1)
@@ -279,9 +293,7 @@ def write_report(rows, impact_ratios, current_rows, seconds):
     DOCS.mkdir(exist_ok=True)
     fig.savefig(DOCS / "detector_confusion.png", dpi=110)
     lines += ["## Confusion matrix (all noise levels)", "", "![confusion](detector_confusion.png)", "",
-              "| true \\ verdict | " + " | ".join(PREDICTED) + " |", "|---" * (len(PREDICTED) + 1) + "|"]
-    for i, cls in enumerate(CLASSES):
-        lines.append(f"| {cls} | " + " | ".join(str(v) for v in confusion[i]) + " |")
+              *confusion_table(confusion)]
     (DOCS / "detector_evaluation.md").write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
 

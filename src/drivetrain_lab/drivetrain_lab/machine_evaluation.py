@@ -11,15 +11,23 @@ same condition is then judged with that baseline, and without it. Writes docs/ma
 from __future__ import annotations
 
 import argparse
+import math
 import time
 from collections import defaultdict
 from pathlib import Path
 
-from fault_detector_node.labels import FaultLabel, VerdictKind
-from fault_detector_node.replay import replay
-from fault_detector_node.tooth_trend import DECLARED_WINDOWS, HORIZONS
+import matplotlib
 
-from .fleet import RunSpec, add_cluster_arguments, code_version, dask_client, read_sweep, run_sweep, runs_of
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from fault_detector_node.labels import FaultLabel, VerdictKind  # noqa: E402
+from fault_detector_node.replay import replay  # noqa: E402
+from fault_detector_node.tooth_trend import DECLARED_WINDOWS, HORIZONS  # noqa: E402
+
+from .evaluation import confusion_matrix, confusion_table, predicted_label  # noqa: E402
+from .fleet import RunSpec, add_cluster_arguments, code_version, dask_client, read_sweep, run_sweep, runs_of  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[3]  # the repository's, from the source tree (the build links to it)
 SWEEPS = ("sweeps/machine_healthy.yaml", "sweeps/machine_faults.yaml")
@@ -53,6 +61,53 @@ def rates(reports: list[dict], truth: FaultLabel) -> dict:
             "settled": len(settled), "detected_settled": settled_alarm / len(settled) if settled else float("nan")}
 
 
+def detection_score(report: dict) -> float:
+    """A judged window's detection score: the larger of its features' distance from the healthy windows and its
+    tooth's departure, each over the value the detector takes as a fault (NaN parts, no tooth trend, left out).
+    The detector alarms exactly where it exceeds 1: the operating point its ROC curve marks."""
+    ratios = [report[value] / report[limit] for value, limit in (("healthy_distance", "healthy_distance_threshold"),
+                                                                 ("tooth_departure", "tooth_departure_threshold"))
+              if report[value] == report[value] and report[limit] > 0]
+    return max(ratios) if ratios else float("nan")
+
+
+def window_outcomes(reports: list[dict]) -> list[tuple[float, str, bool]]:
+    """(detection score, predicted class as the confusion matrices name it, alarmed) of every judged window."""
+    return [(detection_score(r), predicted_label(VerdictKind(r["verdict"]), r["fault_type"], r["stage"]),
+             r["verdict"] in ALARMS) for r in judged(reports)]
+
+
+def roc(negatives: list[float], positives: list[float]) -> tuple[np.ndarray, np.ndarray]:
+    """(false-alarm rate, detection rate) of the rule "score > t" for every t from above the largest score down
+    (ties taken together), from (0, 0) to (1, 1)."""
+    scores = np.concatenate([negatives, positives])
+    truth = np.concatenate([np.zeros(len(negatives)), np.ones(len(positives))])
+    order = np.argsort(-scores, kind="stable")
+    scores, truth = scores[order], truth[order]
+    last_of_tie = np.r_[np.flatnonzero(np.diff(scores)), scores.shape[0] - 1]
+    tp, fp = np.cumsum(truth)[last_of_tie], np.cumsum(1 - truth)[last_of_tie]
+    return (np.r_[0.0, fp / max(len(negatives), 1)], np.r_[0.0, tp / max(len(positives), 1)])
+
+
+def area(fpr: np.ndarray, tpr: np.ndarray) -> float:
+    """The area under a ROC curve (trapezoids)."""
+    return float(np.sum(np.diff(fpr) * 0.5 * (tpr[1:] + tpr[:-1])))
+
+
+def rate_above(scores: list[float], threshold: float) -> float:
+    return float(np.mean(np.asarray(scores) > threshold)) if len(scores) else float("nan")
+
+
+def best_detection(negatives: list[float], positives: list[float], false_alarms: float) -> tuple[float, float]:
+    """(detection rate, threshold) of the lowest threshold whose false-alarm rate stays within ``false_alarms``:
+    what another operating point of the same score would give."""
+    threshold = float(np.max(negatives)) if len(negatives) else 0.0
+    allowed = int(math.floor(false_alarms * len(negatives)))
+    if allowed:
+        threshold = float(np.sort(negatives)[-allowed - 1])
+    return rate_above(positives, threshold), threshold
+
+
 def evaluate_operating(out: Path, specs: list[RunSpec], version: str) -> dict:
     """{operating point (JSON): {fault: rates}}: the calibration's machine judged as calibrated."""
     results = defaultdict(dict)
@@ -77,6 +132,7 @@ def evaluate(out: Path, specs: list[RunSpec], version: str) -> dict:
         tail = [r for r in plain.reports if r["window_first_sample_index"] > learned_end]
         tooth = learned.baseline.tooth if learned.baseline is not None else None
         entry = {"healthy": {"baseline": rates(after, FaultLabel()), "calibration": rates(tail, FaultLabel()),
+                             "outcomes": window_outcomes(after),
                              "learned": learned.baseline is not None,
                              "tooth_thresholds": tooth.thresholds if tooth else (),
                              "tooth_worst": max((r["tooth_departure"] / r["tooth_departure_threshold"] for r in after),
@@ -87,8 +143,9 @@ def evaluate(out: Path, specs: list[RunSpec], version: str) -> dict:
                 continue
             truth = FaultLabel.parse(fault)
             bag = str(out / row["bag"])
-            entry["faults"][fault] = {"calibration": rates(replay(bag).reports, truth),
-                                      "baseline": rates(replay(bag, baseline=learned.baseline).reports, truth)}
+            own = replay(bag, baseline=learned.baseline).reports
+            entry["faults"][fault] = {"calibration": rates(replay(bag).reports, truth), "baseline": rates(own, truth),
+                                      "outcomes": window_outcomes(own)}
         results[(drivetrain, seed, point)] = entry
     return results
 
@@ -165,9 +222,83 @@ def write_report(results: dict, operating: dict, path: Path, seconds: float) -> 
             cells.append("-" if r is None else f"{r['judged']} / {percent(r['detected'])} / {percent(r['typed'])} / "
                                               f"{percent(r['staged'])}")
         lines.append(f"| {fault} | " + " | ".join(cells) + " |")
-    lines += ["", "For healthy, 'detected' is the false-alarm rate.", "",
+    groups = by_condition(results)
+    roc_figure(groups, path.with_name("machine_roc.png"))
+    lines += ["", "For healthy, 'detected' is the false-alarm rate.", "", *condition_lines(groups),
               "## Against the issue's targets", ""] + summary_lines(results) + [""]
     path.write_text("\n".join(lines))
+
+
+def by_condition(results: dict) -> dict:
+    """{(drivetrain, point): {"healthy": outcomes, "stage 1": outcomes, "stages 2-4": outcomes, "pairs": [(true,
+    predicted)]}}: the own-baseline windows of every seed of a machine under one condition."""
+    groups = defaultdict(lambda: defaultdict(list))
+    for (drivetrain, _, point), entry in results.items():
+        group = groups[(drivetrain, point)]
+        group["healthy"] += entry["healthy"]["outcomes"]
+        group["pairs"] += [(str(FaultLabel()), predicted) for _, predicted, _ in entry["healthy"]["outcomes"]]
+        for fault, r in entry["faults"].items():
+            group["stage 1" if FaultLabel.parse(fault).stage == 1 else "stages 2-4"] += r["outcomes"]
+            group["pairs"] += [(fault, predicted) for _, predicted, _ in r["outcomes"]]
+    return {key: dict(group) for key, group in groups.items()}
+
+
+def allowed_false_alarms(drivetrain: str) -> float:
+    """The issue's false-alarm target: 1 % on paper_realistic, 2 % on another machine."""
+    return 0.01 if drivetrain == "paper_realistic" else 0.02
+
+
+def condition_lines(groups: dict) -> list[str]:
+    """Per machine and condition: the detection score's ROC figures with the operating point, and the confusion
+    matrix of the own-baseline verdicts."""
+    lines = ["## ROC curves and confusion matrices, machine by machine and condition by condition", "",
+             "Own baseline, every seed of a machine together. The detection score of a judged window is the larger "
+             "of its features' distance from the declared healthy windows and its tooth's departure, each over the "
+             "value the detector takes as a fault (`detection_score`): the detector alarms where it exceeds 1, the "
+             "operating point marked on the curves. 'at the target' is what the same score would detect at the "
+             "lowest threshold that keeps the false alarms within the target (1 % of the healthy windows on "
+             "paper_realistic, 2 % on another machine), and that threshold.", "",
+             "![ROC curves](machine_roc.png)", "",
+             "| machine | condition | healthy windows | false alarms at 1 | class | windows | AUC | detected at 1 "
+             "| at the target (threshold) |", "|---|---|---|---|---|---|---|---|---|"]
+    matrices = []
+    for (drivetrain, point), group in groups.items():
+        negatives = [score for score, _, _ in group["healthy"]]
+        for cls in ("stage 1", "stages 2-4"):
+            positives = [score for score, _, _ in group.get(cls, ())]
+            rate, threshold = best_detection(negatives, positives, allowed_false_alarms(drivetrain))
+            lines.append(f"| {drivetrain} | {condition(point)} | {len(negatives)} | "
+                         f"{percent(rate_above(negatives, 1.0))} % | {cls} | {len(positives)} | "
+                         f"{area(*roc(negatives, positives)):.3f} | {percent(rate_above(positives, 1.0))} % | "
+                         f"{percent(rate)} % ({threshold:.2f}) |")
+        matrices += [f"### {drivetrain}, {condition(point)}", "", *confusion_table(confusion_matrix(group["pairs"])),
+                     ""]
+    outcomes = [o for group in groups.values() for key in ("healthy", "stage 1", "stages 2-4")
+                for o in group.get(key, ())]
+    agree = sum((score > 1.0) == alarmed for score, _, alarmed in outcomes)
+    lines += ["", f"The score over 1 and the detector's alarm agree in {agree} of {len(outcomes)} judged windows.", "",
+              "Confusion matrices (window counts; columns as in docs/detector_evaluation.md: a class, a type whose "
+              "stage is undetermined, or 'undetermined', a fault of undetermined type):", ""]
+    return lines + matrices
+
+
+def roc_figure(groups: dict, path: Path) -> None:
+    fig, axes = plt.subplots(1, len(groups), figsize=(3.2 * len(groups), 3.6), squeeze=False)
+    for ax, ((drivetrain, point), group) in zip(axes[0], groups.items()):
+        negatives = [score for score, _, _ in group["healthy"]]
+        for cls, colour in (("stage 1", "tab:orange"), ("stages 2-4", "tab:blue")):
+            positives = [score for score, _, _ in group.get(cls, ())]
+            ax.plot(*roc(negatives, positives), color=colour, label=cls)
+            ax.plot(rate_above(negatives, 1.0), rate_above(positives, 1.0), "o", color=colour, markersize=6)
+        ax.axvline(allowed_false_alarms(drivetrain), color="grey", lw=0.8, ls=":")
+        name = "rated" if point == "{}" else ("load" if "load_fluctuation" in point else "sweep")
+        ax.set(title=f"{drivetrain}\n{name}", xlabel="false-alarm rate", xlim=(-0.02, 1), ylim=(0, 1.02))
+        ax.title.set_fontsize(9)
+    axes[0][0].set_ylabel("detection rate")
+    axes[0][0].legend(loc="lower right", fontsize=8, title="o: score 1", title_fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
 
 
 def summary_lines(results: dict) -> list[str]:

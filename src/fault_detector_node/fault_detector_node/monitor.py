@@ -232,6 +232,7 @@ class MonitorEvent:
     current: Optional[CurrentSignature] = None  # the stator current's sidebands over the window; None without it
     tooth: Optional[Departure] = None  # the tooth trend's strongest departure; None without a trend or a verdict
     change: Optional[ToothChange] = None  # the window's most likely tooth change; None without a usable speed
+    distance_threshold: float = float("nan")  # the healthy distance over which the features call a window faulty
 
 
 def report_fields(event: MonitorEvent) -> dict:
@@ -248,6 +249,7 @@ def report_fields(event: MonitorEvent) -> dict:
         "sideband_extent": features.sideband_extent, "rms": features.rms, "kurtosis": features.kurtosis,
         "crest_factor": features.crest_factor, "fm4": features.fm4, "na4": features.na4,
         "phase_area_ratio": features.phase_area_ratio, "summary": verdict.summary,
+        "healthy_distance": verdict.healthy_distance, "healthy_distance_threshold": event.distance_threshold,
         "tooth_departure": event.tooth.departure if event.tooth else float("nan"),
         "tooth_departure_threshold": event.tooth.threshold if event.tooth else float("nan"),
         **change_fields(event.change, verdict), **current_fields(event.current),
@@ -593,4 +595,5 @@ class WindowMonitor:
                 self.baseline = learn_baseline([s for s, _ in self._learning], self.rate,
                                                [f for _, f in self._learning], self.settings)
         return MonitorEvent(report=(features, verdict), window_start=start, window_samples=n, unjudged=why,
-                            signals=signals, learned=learned, tooth=tooth, change=change)
+                            signals=signals, learned=learned, tooth=tooth, change=change,
+                            distance_threshold=float("nan") if verdict is None or why else self.classifier.threshold)

@@ -208,6 +208,8 @@ class FaultDetectorNode(Node):
             "sideband_extent": features.sideband_extent, "fm4": features.fm4, "na4": features.na4,
             "phase_area_ratio": features.phase_area_ratio,
             "entry_transient_deficit": features.entry_transient_deficit,
+            **({key: fields[key] for key in ("healthy_distance", "healthy_distance_threshold")}
+               if not event.unjudged else {}),
             **({"tooth_departure": event.tooth.departure, "tooth_departure_threshold": event.tooth.threshold}
                if event.tooth else {}),
             **({key: fields[key] for key in ("change_score", "change_fraction", "consistent_fraction")}
