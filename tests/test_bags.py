@@ -353,3 +353,14 @@ def test_zstd_chunk_compression_keeps_the_bag_readable(tmp_path):
     assert compressions == {"zstd"}
     again = list(read_messages(tmp_path / "zstd", report := BagReport("zstd")))
     assert len(again) == 300 and not report.problems
+
+
+def test_a_recording_whose_streams_lack_blocks_is_told_incomplete():
+    from drivetrain_lab.bag_recording import missing
+
+    recorded = [topics.GEAR_ACCELERATION, topics.MOTOR_SPEED, topics.CLOCK, topics.GEAR_FAULT_STATE]
+    full = {"/gear/acceleration": 175, "/motor/speed": 175, "/clock": 700, "/gear/fault_state": 1}
+    assert missing(full, recorded) == []
+    assert missing(dict(full, **{"/motor/speed": 23, "/clock": 91}), recorded) == [
+        "/motor/speed: 23 of 175 blocks", "/clock: 91 ticks for 175 blocks"]
+    assert missing({k: v for k, v in full.items() if k != "/motor/speed"}, recorded) == ["/motor/speed: none"]

@@ -7,11 +7,11 @@ rosbag2_bagfile_information:
   files:
   - duration:
       nanoseconds: 3495000000
-    message_count: 1057
+    message_count: 1056
     path: flank_fracture_2.mcap
     starting_time:
       nanoseconds_since_epoch: 3000000000
-  message_count: 1057
+  message_count: 1056
   relative_file_paths:
   - flank_fracture_2.mcap
   ros_distro: rosbags
@@ -37,7 +37,7 @@ rosbag2_bagfile_information:
         RIHS01_692f7a66e93a3c83e71765d033b60349ba68023a8c689a79e48078bcb5c58564
   - message_count: 175
     topic_metadata:
-      name: /motor/speed
+      name: /gear/acceleration
       offered_qos_profiles: []
       serialization_format: cdr
       type: drivetrain_interfaces/msg/WaveformBlock
@@ -45,18 +45,18 @@ rosbag2_bagfile_information:
         RIHS01_2f042b523239902e8ae654c52002076ccead543c498e931622f2f07dd22c97d3
   - message_count: 175
     topic_metadata:
-      name: /gear/acceleration
+      name: /motor/speed
       offered_qos_profiles: []
       serialization_format: cdr
       type: drivetrain_interfaces/msg/WaveformBlock
       type_description_hash: 
         RIHS01_2f042b523239902e8ae654c52002076ccead543c498e931622f2f07dd22c97d3
-  - message_count: 6
+  - message_count: 5
     topic_metadata:
       name: /detector/report
       offered_qos_profiles: []
       serialization_format: cdr
       type: drivetrain_interfaces/msg/FaultReport
       type_description_hash: 
-        RIHS01_a7483867c52fac73bb9ed9026536bfc2a045b78089215df19d9e9a696e18a46e
+        RIHS01_80c4ff1ecfbf1646fc51cbc034442b936ae6a00fae7fcbf1a30da8c21189ca2a
   version: 9

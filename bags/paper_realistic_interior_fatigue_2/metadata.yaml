@@ -21,20 +21,20 @@ rosbag2_bagfile_information:
   topics_with_message_count:
   - message_count: 1
     topic_metadata:
-      name: /gear/drivetrain
-      offered_qos_profiles: []
-      serialization_format: cdr
-      type: std_msgs/msg/String
-      type_description_hash: 
-        RIHS01_df668c740482bbd48fb39d76a70dfd4bd59db1288021743503259e948f6b1a18
-  - message_count: 1
-    topic_metadata:
       name: /gear/fault_state
       offered_qos_profiles: []
       serialization_format: cdr
       type: drivetrain_interfaces/msg/FaultState
       type_description_hash: 
         RIHS01_1d37f9236637eb52a46c68df58b1ff8f5f2ea6cf57164effe33d1f917fa91847
+  - message_count: 1
+    topic_metadata:
+      name: /gear/drivetrain
+      offered_qos_profiles: []
+      serialization_format: cdr
+      type: std_msgs/msg/String
+      type_description_hash: 
+        RIHS01_df668c740482bbd48fb39d76a70dfd4bd59db1288021743503259e948f6b1a18
   - message_count: 700
     topic_metadata:
       name: /clock
@@ -74,5 +74,5 @@ rosbag2_bagfile_information:
       serialization_format: cdr
       type: drivetrain_interfaces/msg/FaultReport
       type_description_hash: 
-        RIHS01_a7483867c52fac73bb9ed9026536bfc2a045b78089215df19d9e9a696e18a46e
+        RIHS01_80c4ff1ecfbf1646fc51cbc034442b936ae6a00fae7fcbf1a30da8c21189ca2a
   version: 9

@@ -82,5 +82,5 @@ rosbag2_bagfile_information:
       serialization_format: cdr
       type: drivetrain_interfaces/msg/FaultReport
       type_description_hash: 
-        RIHS01_a7483867c52fac73bb9ed9026536bfc2a045b78089215df19d9e9a696e18a46e
+        RIHS01_80c4ff1ecfbf1646fc51cbc034442b936ae6a00fae7fcbf1a30da8c21189ca2a
   version: 9

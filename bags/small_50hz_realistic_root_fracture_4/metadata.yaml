@@ -45,14 +45,6 @@ rosbag2_bagfile_information:
         RIHS01_692f7a66e93a3c83e71765d033b60349ba68023a8c689a79e48078bcb5c58564
   - message_count: 175
     topic_metadata:
-      name: /motor/speed
-      offered_qos_profiles: []
-      serialization_format: cdr
-      type: drivetrain_interfaces/msg/WaveformBlock
-      type_description_hash: 
-        RIHS01_2f042b523239902e8ae654c52002076ccead543c498e931622f2f07dd22c97d3
-  - message_count: 175
-    topic_metadata:
       name: /gear/acceleration
       offered_qos_profiles: []
       serialization_format: cdr
@@ -67,6 +59,14 @@ rosbag2_bagfile_information:
       type: drivetrain_interfaces/msg/WaveformBlock
       type_description_hash: 
         RIHS01_2f042b523239902e8ae654c52002076ccead543c498e931622f2f07dd22c97d3
+  - message_count: 175
+    topic_metadata:
+      name: /motor/speed
+      offered_qos_profiles: []
+      serialization_format: cdr
+      type: drivetrain_interfaces/msg/WaveformBlock
+      type_description_hash: 
+        RIHS01_2f042b523239902e8ae654c52002076ccead543c498e931622f2f07dd22c97d3
   - message_count: 6
     topic_metadata:
       name: /detector/report
@@ -74,5 +74,5 @@ rosbag2_bagfile_information:
       serialization_format: cdr
       type: drivetrain_interfaces/msg/FaultReport
       type_description_hash: 
-        RIHS01_a7483867c52fac73bb9ed9026536bfc2a045b78089215df19d9e9a696e18a46e
+        RIHS01_80c4ff1ecfbf1646fc51cbc034442b936ae6a00fae7fcbf1a30da8c21189ca2a
   version: 9

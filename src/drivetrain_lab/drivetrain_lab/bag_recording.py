@@ -12,8 +12,9 @@ Usage: make bags, or python -m drivetrain_lab.bag_recording [--out bags] [name .
 """
 import argparse
 import shutil
-import time
 from pathlib import Path
+
+import yaml
 
 from drivetrain_model.faults import Fault
 from drivetrain_ros import topics
@@ -46,7 +47,44 @@ BAGS = {  # name: (drivetrain, fault at start, runtime change (at simulated s, f
 }
 
 
+ATTEMPTS = 3  # recordings of a bag before giving up on a complete one
+# the streams sent once per exchanged block, as the accelerometers are
+BLOCK_STREAMS = (topics.MOTOR_SPEED, topics.MOTOR_CURRENT, topics.GEAR_KEYPHASOR)
+
+
+def recorded_counts(path: Path) -> dict[str, int]:
+    """Messages per topic of the bag at ``path``, as its metadata.yaml lists them."""
+    info = yaml.safe_load((path / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+    return {t["topic_metadata"]["name"]: int(t["message_count"]) for t in info["topics_with_message_count"]}
+
+
+def missing(counts: dict[str, int], recorded: list[str]) -> list[str]:
+    """What a recording lacks: a topic without messages, a block stream with fewer blocks than the accelerometers
+    (each is sent once per exchanged block), /clock with fewer ticks than blocks."""
+    blocks = counts.get(topics.absolute(topics.GEAR_ACCELERATION), 0)
+    lacking = [f"{topic}: none" for topic in map(topics.absolute, recorded) if not counts.get(topic)]
+    lacking += [f"{topic}: {counts[topic]} of {blocks} blocks" for topic in map(topics.absolute, BLOCK_STREAMS)
+                if counts.get(topic) and counts[topic] != blocks]
+    clock = counts.get(topics.absolute(topics.CLOCK))
+    if clock and clock < blocks:
+        lacking.append(f"{topics.absolute(topics.CLOCK)}: {clock} ticks for {blocks} blocks")
+    return lacking
+
+
 def record(name: str, out: Path) -> None:
+    """Record the bag ``name`` into ``out``, again where a recording came out incomplete (a stream the recorder
+    had not matched when the motor went to full speed loses its first messages)."""
+    for attempt in range(1, ATTEMPTS + 1):
+        recorded = record_once(name, out)
+        lacking = missing(recorded_counts(out / name), recorded)
+        if not lacking:
+            return
+        print(f"[bags] {name}: attempt {attempt} incomplete ({'; '.join(lacking)})", flush=True)
+    raise SystemExit(f"[bags] {name}: no complete recording in {ATTEMPTS} attempts")
+
+
+def record_once(name: str, out: Path) -> list[str]:
+    """One recording of the bag ``name``; returns the topics it records."""
     drivetrain, (fault_type, stage), change, stop_time = BAGS[name]
     path = out / name
     if path.exists():
@@ -65,8 +103,10 @@ def record(name: str, out: Path) -> None:
         # paced at first, so that the recorder has discovered the motor before the recorded span begins
         motor = start_node("motor_node", domain, real_time_factor=0.5, drivetrain=drivetrain)
         collector.wait_for(lambda c: c.node.count_subscribers(topics.MOTOR_SPEED) >= 3, 30)
-        time.sleep(2.0)
         if change is None:  # a runtime change stays paced, so that it lands near its simulated time
+            # paced until the recorder has written every topic: a stream whose publisher had not yet matched
+            # the recorder when the motor went to full speed lost its first messages
+            collector.wait_for(lambda c: all(c.recorded(topic) >= 1 for topic in recorded), 60)
             set_parameters("/motor_node", domain, real_time_factor=0.0)
         else:
             at, (new_type, new_stage) = change
@@ -79,6 +119,7 @@ def record(name: str, out: Path) -> None:
         for proc in (motor, gear, detector, recorder):
             stop(proc)
         collector.close()
+    return recorded
 
 
 def main():

@@ -6,7 +6,8 @@ preset and a seed, so its own pitch errors; each recording its own noise; sweeps
 same paper_realistic machines under a supply sweep and under a random load), replayed through the detector's
 replay path. Per machine and condition: the healthy bag's first ``DECLARED_WINDOWS`` judged windows are declared healthy
 and teach the baseline; its later windows count the false alarms; every fault bag of the same machine under the
-same condition is then judged with that baseline, and without it. Writes docs/machine_evaluation.md.
+same condition is then judged with that baseline, and without it. Writes docs/machine_evaluation.md, with each
+machine and condition's confusion matrix and the ROC curves of the detection score (docs/machine_roc.png).
 """
 from __future__ import annotations
 
