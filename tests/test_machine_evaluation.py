@@ -1,11 +1,12 @@
-"""The machine evaluation's detection score, ROC curves and operating points (drivetrain_lab.machine_evaluation)."""
+"""The evaluations' detection score (drivetrain_lab.machine_evaluation), ROC curves and operating points
+(drivetrain_lab.roc)."""
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-from drivetrain_lab.machine_evaluation import (ALARMS, area, best_detection, detection_score, rate_above, roc,
-                                               window_outcomes)
+from drivetrain_lab.machine_evaluation import ALARMS, detection_score, window_outcomes
+from drivetrain_lab.roc import area, best_detection, rate_above, roc
 from fault_detector_node.replay import replay
 
 BAGS = Path(__file__).resolve().parents[1] / "bags"

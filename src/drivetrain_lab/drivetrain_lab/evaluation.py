@@ -26,6 +26,7 @@ from fault_detector_node.labels import FAULT_TYPES, FaultLabel, VerdictKind  # n
 
 from .fleet import add_cluster_arguments, dask_client  # noqa: E402
 from .progress import progress  # noqa: E402
+from .roc import area, best_detection, rate_above, roc, roc_panel  # noqa: E402
 from .signatures import ALL_FAULTS, current_windows, featurize, label, operating_grid, record  # noqa: E402
 
 FREQUENCIES = (45.0, 55.0)
@@ -53,13 +54,15 @@ def predicted_label(kind: VerdictKind, fault_type: str, stage: int) -> str:
 
 
 def point_rows(point) -> tuple[list, float, list]:
-    """(true, predicted, noise, features) of every window of ``point``, the peak mesh force of TIFF 2 over that of
+    """(true, predicted, noise, features, detection score: the healthy distance over its threshold) of every
+    window of ``point``, the peak mesh force of TIFF 2 over that of
     TRF 4 there, and (true, probe noise, the weaker of f_1 +- f_r [dB re f_1], that over the highest healthy
     window's of another noise draw at the same point and noise [dB]) of every current window (on a worker)."""
     classifier = FaultClassifier.load()
     recordings = record(point)
     peak = {str(label(r.fault)): r.peak_mesh_force for r in recordings}
-    rows = [(str(true), predicted_label(verdict.verdict, verdict.fault_type, verdict.stage), snr, features)
+    rows = [(str(true), predicted_label(verdict.verdict, verdict.fault_type, verdict.stage), snr, features,
+             verdict.healthy_distance / classifier.threshold)
             for snr in NOISE_DB for seed in SEEDS
             for true, features, verdict in featurize(recordings, snr, seed, classifier)]
     current_rows = []
@@ -109,7 +112,7 @@ def main(argv=None):
     add_cluster_arguments(parser)
     args = parser.parse_args(argv)
     started = time.perf_counter()
-    rows = []  # (true, predicted, noise, features)
+    rows = []  # (true, predicted, noise, features, detection score)
     impact_ratios = []  # peak mesh force of TIFF 2 over that of TRF 4, per operating point
     current_rows = []  # (true, probe noise, first sidebands [dB re f_1], their rise over healthy [dB])
     grid = operating_grid(FREQUENCIES, LOADS)
@@ -206,6 +209,43 @@ def current_section(current_rows) -> list[str]:
     return lines
 
 
+def noise_name(snr: float) -> str:
+    return "none" if math.isinf(snr) else f"{snr:g} dB SNR"
+
+
+def roc_section(rows) -> list[str]:
+    """Per noise level, the ROC figures of the detection score (the healthy distance over its threshold: a window
+    is a fault where it exceeds 1) for stage 1 and for stages 2-4 against the healthy windows; writes
+    docs/detector_roc.png."""
+    lines = ["## ROC curves of the detection score", "",
+             "Per noise level, the detection score of a window is its features' distance from the calibration's "
+             "healthy class over the distance the detector takes as a fault: it alarms where the score exceeds 1, "
+             "the operating point marked on the curves. 'at 1 %' is what the same score would detect at the lowest "
+             "threshold that keeps the false alarms within 1 % of the healthy windows, and that threshold. Per "
+             "machine, imperfection level and speed profile, each machine with its own declared baseline (and the "
+             "tooth trend), the same figures are in docs/machine_evaluation.md.", "", "![ROC curves](detector_roc.png)",
+             "", "| noise | healthy windows | false alarms at 1 | class | windows | AUC | detected at 1 | at 1 % "
+             "(threshold) |", "|---|---|---|---|---|---|---|---|"]
+    fig, axes = plt.subplots(1, len(NOISE_DB), figsize=(3.4 * len(NOISE_DB), 3.6), squeeze=False)
+    for ax, snr in zip(axes[0], NOISE_DB):
+        mine = [r for r in rows if r[2] == snr]
+        negatives = [r[4] for r in mine if r[0] == HEALTHY]
+        classes = {"stage 1": [r[4] for r in mine if r[0] != HEALTHY and FaultLabel.parse(r[0]).stage == 1],
+                   "stages 2-4": [r[4] for r in mine if r[0] != HEALTHY and FaultLabel.parse(r[0]).stage > 1]}
+        for name, positives in classes.items():
+            rate, threshold = best_detection(negatives, positives, 0.01)
+            lines.append(f"| {noise_name(snr)} | {len(negatives)} | {rate_above(negatives, 1.0):.1%} | {name} | "
+                         f"{len(positives)} | {area(*roc(negatives, positives)):.3f} | "
+                         f"{rate_above(positives, 1.0):.1%} | {rate:.1%} ({threshold:.2f}) |")
+        roc_panel(ax, negatives, classes, 0.01, f"noise: {noise_name(snr)}", first=ax is axes[0][0])
+    fig.tight_layout()
+    DOCS.mkdir(exist_ok=True)
+    fig.savefig(DOCS / "detector_roc.png", dpi=110)
+    plt.close(fig)
+    agree = sum((r[4] > 1.0) == (r[1] != HEALTHY) for r in rows)
+    return lines + ["", f"The score over 1 and the detector's alarm agree in {agree} of {len(rows)} windows.", ""]
+
+
 def write_report(rows, impact_ratios, current_rows, seconds):
     lines = ["# Fault detector: held-out evaluation", "",
              f"Generated by `make evaluate` (`drivetrain_lab.evaluation`, {len(rows)} windows, {seconds:.0f} s). "
@@ -216,7 +256,7 @@ def write_report(rows, impact_ratios, current_rows, seconds):
              "WindowMonitor (the baseline learned from the healthy recording's first steady windows).", "",
              CHANGES]
     for title, subset in [("All noise levels", rows)] + [
-            (f"Noise: {'none' if math.isinf(n) else f'{n:g} dB SNR'}", [r for r in rows if r[2] == n])
+            (f"Noise: {noise_name(n)}", [r for r in rows if r[2] == n])
             for n in NOISE_DB]:
         lines += [f"## {title}", "", "| class | windows | detected | type right | type and stage right | "
                   "type right, stage undetermined | type right, stage wrong |", "|---|---|---|---|---|---|---|"]
@@ -252,7 +292,7 @@ def write_report(rows, impact_ratios, current_rows, seconds):
     clean = [r for r in rows if math.isinf(r[2])]
     lines += ["## The paper's qualitative findings, in these numbers (no noise)", ""]
     by_class = defaultdict(list)
-    for true, _, _, f in clean:
+    for true, _, _, f, _ in clean:
         by_class[true].append(f)
     area = {}  # phase-portrait area ratio median per complete fracture
     for cls in ("root_fracture_4", "interior_fatigue_2", "flank_fracture_4"):
@@ -277,7 +317,8 @@ def write_report(rows, impact_ratios, current_rows, seconds):
                  f"{min(impact_ratios):.2f}-{max(impact_ratios):.2f} times TRF 4's over these operating points.")
     lines.append("")
     lines += current_section(current_rows)
-    confusion = confusion_matrix((true, predicted) for true, predicted, _, _ in rows)
+    lines += roc_section(rows)
+    confusion = confusion_matrix((true, predicted) for true, predicted, _, _, _ in rows)
     fig, ax = plt.subplots(figsize=(10, 8))
     shares = confusion / confusion.sum(axis=1, keepdims=True)
     ax.imshow(shares, cmap="Blues", vmin=0, vmax=1)

@@ -12,7 +12,6 @@ machine and condition's confusion matrix and the ROC curves of the detection sco
 from __future__ import annotations
 
 import argparse
-import math
 import time
 from collections import defaultdict
 from pathlib import Path
@@ -21,7 +20,6 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
 
 from fault_detector_node.labels import FaultLabel, VerdictKind  # noqa: E402
 from fault_detector_node.replay import replay  # noqa: E402
@@ -29,6 +27,7 @@ from fault_detector_node.tooth_trend import DECLARED_WINDOWS, HORIZONS  # noqa: 
 
 from .evaluation import confusion_matrix, confusion_table, predicted_label  # noqa: E402
 from .fleet import RunSpec, add_cluster_arguments, code_version, dask_client, read_sweep, run_sweep, runs_of  # noqa: E402
+from .roc import area, best_detection, rate_above, roc, roc_panel  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[3]  # the repository's, from the source tree (the build links to it)
 SWEEPS = ("sweeps/machine_healthy.yaml", "sweeps/machine_faults.yaml")
@@ -76,37 +75,6 @@ def window_outcomes(reports: list[dict]) -> list[tuple[float, str, bool]]:
     """(detection score, predicted class as the confusion matrices name it, alarmed) of every judged window."""
     return [(detection_score(r), predicted_label(VerdictKind(r["verdict"]), r["fault_type"], r["stage"]),
              r["verdict"] in ALARMS) for r in judged(reports)]
-
-
-def roc(negatives: list[float], positives: list[float]) -> tuple[np.ndarray, np.ndarray]:
-    """(false-alarm rate, detection rate) of the rule "score > t" for every t from above the largest score down
-    (ties taken together), from (0, 0) to (1, 1)."""
-    scores = np.concatenate([negatives, positives])
-    truth = np.concatenate([np.zeros(len(negatives)), np.ones(len(positives))])
-    order = np.argsort(-scores, kind="stable")
-    scores, truth = scores[order], truth[order]
-    last_of_tie = np.r_[np.flatnonzero(np.diff(scores)), scores.shape[0] - 1]
-    tp, fp = np.cumsum(truth)[last_of_tie], np.cumsum(1 - truth)[last_of_tie]
-    return (np.r_[0.0, fp / max(len(negatives), 1)], np.r_[0.0, tp / max(len(positives), 1)])
-
-
-def area(fpr: np.ndarray, tpr: np.ndarray) -> float:
-    """The area under a ROC curve (trapezoids)."""
-    return float(np.sum(np.diff(fpr) * 0.5 * (tpr[1:] + tpr[:-1])))
-
-
-def rate_above(scores: list[float], threshold: float) -> float:
-    return float(np.mean(np.asarray(scores) > threshold)) if len(scores) else float("nan")
-
-
-def best_detection(negatives: list[float], positives: list[float], false_alarms: float) -> tuple[float, float]:
-    """(detection rate, threshold) of the lowest threshold whose false-alarm rate stays within ``false_alarms``:
-    what another operating point of the same score would give."""
-    threshold = float(np.max(negatives)) if len(negatives) else 0.0
-    allowed = int(math.floor(false_alarms * len(negatives)))
-    if allowed:
-        threshold = float(np.sort(negatives)[-allowed - 1])
-    return rate_above(positives, threshold), threshold
 
 
 def evaluate_operating(out: Path, specs: list[RunSpec], version: str) -> dict:
@@ -286,17 +254,10 @@ def condition_lines(groups: dict) -> list[str]:
 def roc_figure(groups: dict, path: Path) -> None:
     fig, axes = plt.subplots(1, len(groups), figsize=(3.2 * len(groups), 3.6), squeeze=False)
     for ax, ((drivetrain, point), group) in zip(axes[0], groups.items()):
-        negatives = [score for score, _, _ in group["healthy"]]
-        for cls, colour in (("stage 1", "tab:orange"), ("stages 2-4", "tab:blue")):
-            positives = [score for score, _, _ in group.get(cls, ())]
-            ax.plot(*roc(negatives, positives), color=colour, label=cls)
-            ax.plot(rate_above(negatives, 1.0), rate_above(positives, 1.0), "o", color=colour, markersize=6)
-        ax.axvline(allowed_false_alarms(drivetrain), color="grey", lw=0.8, ls=":")
         name = "rated" if point == "{}" else ("load" if "load_fluctuation" in point else "sweep")
-        ax.set(title=f"{drivetrain}\n{name}", xlabel="false-alarm rate", xlim=(-0.02, 1), ylim=(0, 1.02))
-        ax.title.set_fontsize(9)
-    axes[0][0].set_ylabel("detection rate")
-    axes[0][0].legend(loc="lower right", fontsize=8, title="o: score 1", title_fontsize=8)
+        roc_panel(ax, [score for score, _, _ in group["healthy"]],
+                  {cls: [score for score, _, _ in group.get(cls, ())] for cls in ("stage 1", "stages 2-4")},
+                  allowed_false_alarms(drivetrain), f"{drivetrain}\n{name}", first=ax is axes[0][0])
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
