@@ -315,14 +315,14 @@ EXPLANATIONS: dict[str, dict[str, str]] = {
                                           "a type with three stages close together, which no fitted model here has",
     },
     "monitor": {
-        **_same("equivalent: float('NAN') is NaN", "x.WindowMonitor._analyse#48", "x.WindowMonitor._analyse#163",
+        **_same("equivalent: float('NAN') is NaN", "x.WindowMonitor._analyse#46", "x.WindowMonitor._analyse#210",
                 "x_current_fields#6", "x_current_fields#15"),
         **_same(BOUNDARY, "x_view_fields#12"),
         "x_view_fields#30": "not killed: taking every other point differs only for windows under 2 x PHASE_POINTS "
         "= 4000 samples (the node's windows are 0.2-10 s at 20 kHz, 4000 and more), where the view would carry "
         "half the points",
         **_same(BOUNDARY, "x.StreamHistory.add#18", "x.SpeedHistory.shaft_frequency#27",
-                "x.WindowMonitor._analyse#64", "x.WindowMonitor._analyse#132", "x.WindowMonitor._analyse#133",
+                "x.WindowMonitor._analyse#62", "x.WindowMonitor._analyse#178", "x.WindowMonitor._analyse#179",
                 "x.StreamHistory.window#33", "x.StreamHistory.window#37"),
         **_same("equivalent: skipping the blocks outside [t0, t1) only saves time; a block it keeps contributes "
                 "no sample outside the window, and one starting at t1 or ending at t0 none at all; for a gap-free "
@@ -342,19 +342,13 @@ EXPLANATIONS: dict[str, dict[str, str]] = {
                 "x.StreamHistory.window#20", "x.StreamHistory.window#23"),
         **_same("not killed: no test fills a history's 30 s or 12000 blocks", "x.StreamHistory.__init__#1",
                 "x.StreamHistory.__init__#2"),
-        "x.WindowMonitor.add#110": "equivalent: current_signature refuses a shaft frequency that is not positive "
-        "itself",
-        "x.WindowMonitor.add#111": "not killed: no test has a shaft under 1 Hz (the analysis refuses such a window "
-        "as holding too few revolutions, and its current's sidebands fall inside the supply line's lobe)",
         "x.WindowMonitor.add#29": "equivalent: a monitor without a rate takes the block's rate on the next line",
         "x.WindowMonitor.add#40": "equivalent: the branch is reached only when the index differs from the "
         "expected one, so the difference is never 0",
-        "x.WindowMonitor.add#64": "equivalent: round(n (1 - overlap)) is at least 2 for n >= 16 samples and an "
-        "overlap of at most 0.9 (the parameter's range)",
-        "x.WindowMonitor._analyse#178": "equivalent: once the learning list is full the baseline is set, which "
+        "x.WindowMonitor._analyse#258": "equivalent: once the learning list is full the baseline is set, which "
         "ends the learning; with baseline_windows 0 the one extra window kept is never used",
         **_same("equivalent: the start index is set from the first block whenever the buffer is empty",
-                "x.WindowMonitor._reset#5", "x.WindowMonitor._reset#6"),
+                "x.WindowMonitor._reset#3", "x.WindowMonitor._reset#4"),
     },
     "current_signature": {
         **_same(FLOAT_INPUT, "x_current_signature#3", "x_current_signature#5"),
