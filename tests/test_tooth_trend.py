@@ -253,6 +253,9 @@ def test_a_departing_tooth_is_named_by_its_shape_only_where_it_is_as_alike_as_th
     assert tooth_verdict(typed, found(1.4), known, ZP) == typed
     assert tooth_verdict(healthy, found(2.3, departs=False), known, ZP) == healthy
     assert tooth_verdict(healthy, found(2.3), None, ZP).verdict is VerdictKind.UNDETERMINED
+    # the features' distance stays what the features say, whatever names the fault: the report carries it
+    assert named.healthy_distance == unknown.healthy_distance == 1.2
+    assert tooth_verdict(typed, found(2.3), known, ZP).healthy_distance == 30.0
 
 
 def swept_averages(speeds: np.ndarray, noise: float, seed: int, cracked: bool = False) -> list[np.ndarray]:
