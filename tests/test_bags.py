@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 import yaml
 
-from drivetrain_bags.bag import BagReport, BagWriter, read_messages
+from drivetrain_bags.bag import BagReport, BagWriter, listed_counts, read_messages
 from drivetrain_lab.graph import Collector, executable, fresh_domain, start_node, stop
 from drivetrain_lab.bag_recording import CURRENT_BAGS
 from drivetrain_lab.reproduction import difference, read_run, resimulate
@@ -198,8 +198,7 @@ def rewrite(source: Path, target: Path, compression: str) -> None:
 
 def listed_messages(bag: Path) -> int:
     """The messages the bag's metadata.yaml counts."""
-    return sum(t["message_count"] for t in yaml.safe_load((bag / "metadata.yaml").read_text())[
-        "rosbag2_bagfile_information"]["topics_with_message_count"])
+    return sum(listed_counts(bag / "metadata.yaml").values())
 
 
 # Bytes overwritten with zeros: more than the largest message (400 accelerometer samples, 12.8 kB), so that the

@@ -132,13 +132,18 @@ def read_messages(path: str | Path, report: BagReport) -> Iterator[BagMessage]:
     yield from messages
 
 
-def _listed_counts(metadata: Path, report: BagReport) -> dict[str, int]:
-    """Messages per topic as metadata.yaml lists them; {} (and a problem) when it cannot be read."""
+def listed_counts(metadata: Path) -> dict[str, int]:
+    """Messages per topic as the bag's ``metadata.yaml`` lists them (whatever is malformed raises)."""
     import yaml
 
+    info = yaml.safe_load(metadata.read_text())["rosbag2_bagfile_information"]
+    return {t["topic_metadata"]["name"]: int(t["message_count"]) for t in info["topics_with_message_count"]}
+
+
+def _listed_counts(metadata: Path, report: BagReport) -> dict[str, int]:
+    """``listed_counts``; {} (and a problem) when it cannot be read."""
     try:
-        info = yaml.safe_load(metadata.read_text())["rosbag2_bagfile_information"]
-        return {t["topic_metadata"]["name"]: int(t["message_count"]) for t in info["topics_with_message_count"]}
+        return listed_counts(metadata)
     except Exception as error:  # noqa: BLE001  any malformed metadata: the .mcap is read all the same
         report.problems.append(f"metadata.yaml unreadable ({type(error).__name__}: {error}); reading the .mcap")
         return {}

@@ -14,8 +14,7 @@ import argparse
 import shutil
 from pathlib import Path
 
-import yaml
-
+from drivetrain_bags.bag import listed_counts
 from drivetrain_model.faults import Fault
 from drivetrain_ros import topics
 
@@ -52,12 +51,6 @@ ATTEMPTS = 3  # recordings of a bag before giving up on a complete one
 BLOCK_STREAMS = (topics.MOTOR_SPEED, topics.MOTOR_CURRENT, topics.GEAR_KEYPHASOR)
 
 
-def recorded_counts(path: Path) -> dict[str, int]:
-    """Messages per topic of the bag at ``path``, as its metadata.yaml lists them."""
-    info = yaml.safe_load((path / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
-    return {t["topic_metadata"]["name"]: int(t["message_count"]) for t in info["topics_with_message_count"]}
-
-
 def missing(counts: dict[str, int], recorded: list[str]) -> list[str]:
     """What a recording lacks: a topic without messages, a block stream with fewer blocks than the accelerometers
     (each is sent once per exchanged block), /clock with fewer ticks than blocks."""
@@ -76,7 +69,7 @@ def record(name: str, out: Path) -> None:
     had not matched when the motor went to full speed loses its first messages)."""
     for attempt in range(1, ATTEMPTS + 1):
         recorded = record_once(name, out)
-        lacking = missing(recorded_counts(out / name), recorded)
+        lacking = missing(listed_counts(out / name / "metadata.yaml"), recorded)
         if not lacking:
             return
         print(f"[bags] {name}: attempt {attempt} incomplete ({'; '.join(lacking)})", flush=True)

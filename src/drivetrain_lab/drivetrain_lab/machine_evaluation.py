@@ -207,9 +207,18 @@ def by_condition(results: dict) -> dict:
         group["healthy"] += entry["healthy"]["outcomes"]
         group["pairs"] += [(str(FaultLabel()), predicted) for _, predicted, _ in entry["healthy"]["outcomes"]]
         for fault, r in entry["faults"].items():
-            group["stage 1" if FaultLabel.parse(fault).stage == 1 else "stages 2-4"] += r["outcomes"]
+            group[CLASSES[0] if FaultLabel.parse(fault).stage == 1 else CLASSES[1]] += r["outcomes"]
             group["pairs"] += [(fault, predicted) for _, predicted, _ in r["outcomes"]]
     return {key: dict(group) for key, group in groups.items()}
+
+
+CLASSES = ("stage 1", "stages 2-4")  # the fault windows' classes of the ROC curves
+
+
+def scores_of(group: dict) -> tuple[list[float], dict[str, list[float]]]:
+    """The detection scores of a ``by_condition`` group: its healthy windows', and each class's."""
+    return ([score for score, _, _ in group["healthy"]],
+            {cls: [score for score, _, _ in group.get(cls, ())] for cls in CLASSES})
 
 
 def allowed_false_alarms(drivetrain: str) -> float:
@@ -232,9 +241,8 @@ def condition_lines(groups: dict) -> list[str]:
              "| at the target (threshold) |", "|---|---|---|---|---|---|---|---|---|"]
     matrices = []
     for (drivetrain, point), group in groups.items():
-        negatives = [score for score, _, _ in group["healthy"]]
-        for cls in ("stage 1", "stages 2-4"):
-            positives = [score for score, _, _ in group.get(cls, ())]
+        negatives, classes = scores_of(group)
+        for cls, positives in classes.items():
             rate, threshold = best_detection(negatives, positives, allowed_false_alarms(drivetrain))
             lines.append(f"| {drivetrain} | {condition(point)} | {len(negatives)} | "
                          f"{percent(rate_above(negatives, 1.0))} % | {cls} | {len(positives)} | "
@@ -242,8 +250,7 @@ def condition_lines(groups: dict) -> list[str]:
                          f"{percent(rate)} % ({threshold:.2f}) |")
         matrices += [f"### {drivetrain}, {condition(point)}", "", *confusion_table(confusion_matrix(group["pairs"])),
                      ""]
-    outcomes = [o for group in groups.values() for key in ("healthy", "stage 1", "stages 2-4")
-                for o in group.get(key, ())]
+    outcomes = [o for group in groups.values() for key in ("healthy", *CLASSES) for o in group.get(key, ())]
     agree = sum((score > 1.0) == alarmed for score, _, alarmed in outcomes)
     lines += ["", f"The score over 1 and the detector's alarm agree in {agree} of {len(outcomes)} judged windows.", "",
               "Confusion matrices (window counts; columns as in docs/detector_evaluation.md: a class, a type whose "
@@ -255,9 +262,8 @@ def roc_figure(groups: dict, path: Path) -> None:
     fig, axes = plt.subplots(1, len(groups), figsize=(3.2 * len(groups), 3.6), squeeze=False)
     for ax, ((drivetrain, point), group) in zip(axes[0], groups.items()):
         name = "rated" if point == "{}" else ("load" if "load_fluctuation" in point else "sweep")
-        roc_panel(ax, [score for score, _, _ in group["healthy"]],
-                  {cls: [score for score, _, _ in group.get(cls, ())] for cls in ("stage 1", "stages 2-4")},
-                  allowed_false_alarms(drivetrain), f"{drivetrain}\n{name}", first=ax is axes[0][0])
+        roc_panel(ax, *scores_of(group), allowed_false_alarms(drivetrain), f"{drivetrain}\n{name}",
+                  first=ax is axes[0][0])
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
