@@ -6,8 +6,8 @@ the accelerometer, the 1 kHz speed and the 20 kHz stator current streams: each w
 speed stream, analysed and classified, its pinion turns searched for a tooth change, the tooth trend against a
 machine baseline (the baseline's template is a window's own average, which costs the same as a healthy one, with
 thresholds every window departs over, so that every window's departure is matched against the packaged tooth
-signatures, and order weights, which cost the same whatever they are), and the motor current's sidebands over the
-same span (on the first channel's monitor).
+signatures, and order weights in all orders and in the mesh band, which cost the same whatever they are), and the
+motor current's sidebands over the same span (on the first channel's monitor).
 """
 import statistics
 import time
@@ -47,8 +47,9 @@ def main():
         monitor = WindowMonitor(1.0, 0.5, topics.ACCELERATION_CHANNELS[channel], settings, classifier)
         _, signals = analyse_window(accel[:n, channel], rate, fr)
         template = pinion_average(signals["angle"], settings.tsa_points, settings.pinion_teeth, settings.wheel_teeth)
-        tooth = ToothBaseline(tuple(template), tuple((h, 1.0) for h in HORIZONS), 1,
-                              order_weights=(1.0,) * (template.shape[0] // 2 + 1))
+        orders = template.shape[0] // 2 + 1
+        tooth = ToothBaseline(tuple(template), tuple((h, 1.0) for h in HORIZONS), 1, order_weights=(1.0,) * orders,
+                              band_weights=(1.0,) * orders, band_thresholds=tuple((h, 1.0) for h in HORIZONS))
         monitor.use_baseline(MachineBaseline(learn_baseline([accel[:n, channel]], rate, [fr]), tooth=tooth))
         for _ in range(HORIZONS[-1]):  # every horizon read
             monitor.tooth_trend.add(template, fr)

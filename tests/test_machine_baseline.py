@@ -166,10 +166,11 @@ def test_a_stage_2_crack_too_small_for_the_features_departs_from_the_machine_s_o
     tooth = learned.baseline.tooth
     assert tooth is not None and tooth.windows == 20 and len(tooth.template) == 1008
     (_, threshold), = tooth.thresholds  # 20 windows learn the 5-window horizon only
+    (_, band_threshold), = tooth.band_thresholds  # and read it in the mesh band too
     after = [r for r in learned.reports if r["verdict"] != VerdictKind.NO_DATA.value]
     assert len(after) >= 8 and all(r["verdict"] == VerdictKind.HEALTHY.value for r in after)
-    assert max(r["tooth_departure"] for r in after) < threshold
-    assert {r["tooth_departure_threshold"] for r in after} == {threshold}
+    assert all(r["tooth_departure"] < r["tooth_departure_threshold"] for r in after)
+    assert {r["tooth_departure_threshold"] for r in after} <= {threshold, band_threshold}
     judged = [r for r in replay(str(bags["root_fracture_2"]), baseline=learned.baseline).reports
               if r["verdict"] != VerdictKind.NO_DATA.value]
     found = [r for r in judged if r["verdict"] != VerdictKind.HEALTHY.value]

@@ -5,11 +5,13 @@ import pytest
 from fault_detector_node.classifier import Verdict
 from fault_detector_node.labels import FaultLabel, VerdictKind
 from fault_detector_node.monitor import tooth_verdict
-from fault_detector_node.tooth_trend import (HORIZONS, MARGIN, SIGNATURE_PITCHES, SIGNATURE_POINTS, SPAN,
-                                             SPEED_BANDWIDTH, SPEED_SPAN, Departure, ToothBaseline, ToothSignatures,
-                                             ToothTrend, aligned, departure, departures_of, learn_tooth_baseline,
-                                             learnable, order_weights, pinion_average, pinion_turns, signature,
-                                             similarity, span_energies, speed_weights, template_of, weighted)
+from fault_detector_node.tooth_trend import (ALL_ORDERS, HORIZONS, MARGIN, MESH_BAND, NULL_QUANTILE,
+                                             SIGNATURE_PITCHES, SIGNATURE_POINTS, SPAN, SPEED_BANDWIDTH, SPEED_SPAN,
+                                             Departure, ToothBaseline, ToothSignatures, ToothTrend, aligned,
+                                             band_weights, departure, departures_of, gaussian_departure,
+                                             learn_tooth_baseline, learnable, order_weights, pinion_average,
+                                             pinion_turns, signature, similarity, span_energies, speed_weights,
+                                             template_of, weighted)
 from helpers.pinion import PER_PITCH, POINTS, ZP, ZW, mesh, shaft_pattern, tooth_departure, window
 
 FR = 29.6  # [Hz] the shaft frequency the windows are judged at
@@ -126,6 +128,17 @@ def test_a_tooth_baseline_needs_enough_windows_and_round_trips():
         ToothBaseline.from_dict(dict(baseline.to_dict(), thresholds=[[5, 0.0]]))
 
 
+def span_threshold(spans: np.ndarray, weights: np.ndarray, rng: np.random.Generator | None = None) -> float:
+    """MARGIN over the weighted ``spans``' (rows) largest departure, or with ``rng`` (the mesh band's) over the
+    Gaussian tail of their spectrum where that is larger."""
+    read = weighted(spans, weights)
+    worst = float(departures_of(read, ZP).max())
+    if rng is None:
+        return MARGIN * worst
+    power = np.mean(np.abs(np.fft.rfft(read, axis=-1)) ** 2, axis=0)
+    return MARGIN * max(worst, gaussian_departure(power, POINTS, ZP, rng))
+
+
 @pytest.mark.parametrize("odd", [None, 0, -1])
 def test_a_horizon_s_threshold_is_the_margin_over_its_worst_declared_span_against_the_others(odd):
     pinion = mesh(POINTS) + 0.3 * shaft_pattern(POINTS, 8)
@@ -136,13 +149,17 @@ def test_a_horizon_s_threshold_is_the_margin_over_its_worst_declared_span_agains
     template = template_of(averages)
     deviations = [aligned(a, template) for a in averages]
     assert np.allclose(baseline.template, np.mean(deviations, axis=0))
-    weights = order_weights(np.array(deviations) - np.mean(deviations, axis=0), ZP)
-    assert np.allclose(baseline.order_weights, weights)
+    healthy = np.array(deviations) - np.mean(deviations, axis=0)
+    weights, band = order_weights(healthy, ZP), band_weights(healthy, np.mean(deviations, axis=0), ZP)
+    assert np.allclose(baseline.order_weights, weights) and np.allclose(baseline.band_weights, band)
     horizon = HORIZONS[0]
-    worst = max(departure(weighted(np.mean(deviations[i:i + horizon], axis=0)
-                                   - np.mean(deviations[:i] + deviations[i + horizon:], axis=0), weights), ZP)
-                for i in range(len(averages) - horizon + 1))
-    assert baseline.thresholds == ((horizon, pytest.approx(MARGIN * worst, rel=1e-9)),)
+    spans = np.array([np.mean(deviations[i:i + horizon], axis=0) - np.mean(deviations[:i] + deviations[i + horizon:],
+                                                                            axis=0)
+                      for i in range(len(averages) - horizon + 1)])
+    assert baseline.thresholds == ((horizon, pytest.approx(span_threshold(spans, weights), rel=1e-9)),)
+    band_threshold = span_threshold(spans, band, np.random.default_rng(0))
+    assert baseline.band_thresholds == ((horizon, pytest.approx(band_threshold, rel=1e-9)),)
+    assert band_threshold > span_threshold(spans, band)  # white noise: the band's tail over its spans' largest
 
 
 def test_the_trend_reports_the_horizon_that_stands_highest_over_its_threshold():
@@ -256,6 +273,10 @@ def test_a_departing_tooth_is_named_by_its_shape_only_where_it_is_as_alike_as_th
     # the features' distance stays what the features say, whatever names the fault: the report carries it
     assert named.healthy_distance == unknown.healthy_distance == 1.2
     assert tooth_verdict(typed, found(2.3), known, ZP).healthy_distance == 30.0
+    # the evidence says which reading departs
+    assert "over the last 5 windows, in all orders)" in named.summary
+    in_band = Departure(9.0, 4.0, 5, 5, tooth_departure(POINTS, ZP, 8, 1.4, 0.8), weighting=MESH_BAND)
+    assert "over the last 5 windows, in the mesh band)" in tooth_verdict(healthy, in_band, known, ZP).summary
 
 
 def swept_averages(speeds: np.ndarray, noise: float, seed: int, cracked: bool = False) -> list[np.ndarray]:
@@ -472,7 +493,7 @@ def test_over_a_sweep_a_horizon_s_threshold_judges_each_span_against_the_others_
     horizon = HORIZONS[0]
     speeds = FR * (1 + 0.08 * np.sin(np.arange(3 * horizon + 2) / 2))
     averages = swept_averages(speeds, 0.3, seed=23)
-    averages[-1] = averages[-1] + 0.5 * tooth_departure(POINTS, ZP, 4, 2.3, 0.8)  # the last span the worst
+    averages[-1] = averages[-1] + 1.0 * tooth_departure(POINTS, ZP, 4, 2.3, 0.8)  # the last span the worst
     baseline = learn_tooth_baseline(averages, ZP, list(speeds))
     template = np.array(baseline.template)
     onto = np.array([aligned(a, template) for a in averages])
@@ -483,9 +504,9 @@ def test_over_a_sweep_a_horizon_s_threshold_judges_each_span_against_the_others_
         return np.array([speed_weights(f, speeds, slice(first, first + horizon))
                          for f in speeds[first:first + horizon]]) @ onto
 
-    worst = max(departure(weighted((onto[i:i + horizon] - others(i)).mean(axis=0), weights), ZP)
-                for i in range(len(averages) - horizon + 1))
-    assert baseline.thresholds == ((horizon, pytest.approx(MARGIN * worst, rel=1e-9)),)
+    spans = np.array([(onto[i:i + horizon] - others(i)).mean(axis=0) for i in range(len(averages) - horizon + 1)])
+    assert baseline.thresholds == ((horizon, pytest.approx(span_threshold(spans, weights), rel=1e-9)),)
+    assert baseline.band_weights == () and baseline.band_thresholds == ()  # not read over a sweep
 
 
 def test_a_sweep_declared_below_1_hz_is_learnt_as_the_same_sweep_faster():
@@ -523,3 +544,87 @@ def test_order_weights_of_a_silent_or_a_quiet_machine():
     flat = np.median(loud[60:180])
     assert 0.08 * flat < loud[225:235].min() and loud[225:235].max() < 0.12 * flat  # the inverse root of the power
     assert loud[0] == pytest.approx(loud[5], rel=0.1)
+
+
+def band_noise(rng: np.random.Generator, count: int, loud: slice, level: float) -> np.ndarray:
+    """``count`` turns of Gaussian noise, white at 0.05 and ``level`` times as loud in the orders ``loud``: the
+    non-synchronous vibration a fluctuating load rings a structure's resonance with."""
+    spectrum = np.fft.rfft(0.05 * rng.standard_normal((count, POINTS)), axis=-1)
+    spectrum[:, loud] *= level
+    return np.fft.irfft(spectrum, POINTS, axis=-1)
+
+
+def test_band_weights_follow_the_healthy_average_s_power_over_a_mesh_order_over_the_healthy_spread():
+    rng = np.random.default_rng(31)
+    template = np.cos(2 * np.pi * 2 * ZP * np.arange(POINTS) / POINTS)  # the second mesh harmonic alone
+    white = band_noise(rng, 200, slice(0), 1.0)
+    weights = band_weights(white, template, ZP)
+    assert np.sqrt(np.mean(weights ** 2)) == pytest.approx(1.0)
+    outside = np.r_[weights[:ZP], weights[3 * ZP + 1:]]
+    assert outside.max() < 1e-9 * weights.max()  # a mesh order either side only (a rounding's leakage outside)
+    assert weights[2 * ZP - 10:2 * ZP + 11].min() > 0.9 * weights.max()  # alike over the band, across its noise
+    # a resonance's spread in half of the band: weighed down by its power, not its root as in all orders
+    resonance = band_noise(rng, 200, slice(2 * ZP, 3 * ZP + 1), 10.0)
+    band, orders = band_weights(resonance, template, ZP), order_weights(resonance, ZP)
+    quiet, loud = ZP + 4, 3 * ZP - 4
+    assert orders[loud] / orders[quiet] < 0.6  # the spread differs there, if by a mesh order's smoothing
+    assert band[loud] / band[quiet] == pytest.approx((orders[loud] / orders[quiet]) ** 2, rel=1e-3)
+    assert np.array_equal(band_weights(np.zeros((4, POINTS)), template, ZP), np.ones(POINTS // 2 + 1))
+    assert np.array_equal(band_weights(white, np.zeros(POINTS), ZP), np.ones(POINTS // 2 + 1))
+    assert np.allclose(band_weights(3.0 * white, 2.0 * template, ZP), weights)  # the levels drop out
+
+
+def test_a_crack_hidden_in_all_orders_by_a_resonance_departs_in_the_mesh_band():
+    """A load's fluctuation rings a resonance far above the mesh band; a tooth that meshes 10 % weaker modulates
+    the mesh vibration, whose sidebands lie in the band. Whitened over all orders the resonance's band weighs as
+    much as the crack's; read in the mesh band, the crack stands out."""
+    rng = np.random.default_rng(32)
+    pinion = mesh(POINTS) + 0.3 * shaft_pattern(POINTS, 6)  # a once-a-turn pattern: an average aligns to a turn
+    loud = slice(150, 450)
+    baseline = learn_tooth_baseline(list(pinion + band_noise(rng, 120, loud, 10.0)), ZP)
+    assert [h for h, _ in baseline.band_thresholds] == [h for h, _ in baseline.thresholds] == list(HORIZONS)
+    healthy, broadband = ToothTrend(baseline, ZP), ToothTrend(ToothBaseline(
+        baseline.template, baseline.thresholds, baseline.windows, order_weights=baseline.order_weights), ZP)
+    assert not any(healthy.add(a, FR).departs for a in pinion + band_noise(rng, 80, loud, 10.0))
+    cracked = pinion * np.where(np.arange(POINTS) // PER_PITCH == 7, 0.9, 1.0)
+    windows = cracked + band_noise(rng, HORIZONS[-1], loud, 10.0)
+    found = [healthy.add(a, FR) for a in windows][-1]
+    hidden = [broadband.add(a, FR) for a in windows][-1]
+    assert found.departs and found.weighting == MESH_BAND
+    assert not hidden.departs and hidden.weighting == ALL_ORDERS
+
+
+def test_a_mesh_band_threshold_is_at_least_the_margin_over_the_gaussian_tail_of_its_spans_spectrum():
+    rng = np.random.default_rng(33)
+    flat = np.ones(POINTS // 2 + 1)
+    drawn = np.quantile(departures_of(rng.standard_normal((20000, POINTS)), ZP), NULL_QUANTILE)
+    assert gaussian_departure(flat, POINTS, ZP, np.random.default_rng(0)) == pytest.approx(drawn, rel=0.1)
+    assert gaussian_departure(1e4 * flat, POINTS, ZP, np.random.default_rng(0)) == pytest.approx(
+        gaussian_departure(flat, POINTS, ZP, np.random.default_rng(0)), rel=1e-9)  # scale-free
+    narrow = np.where(np.abs(np.arange(POINTS // 2 + 1) - 2 * ZP) <= 5, 1.0, 0.0)
+    assert gaussian_departure(narrow, POINTS, ZP, np.random.default_rng(0)) > 2 * drawn  # few orders: a long tail
+    # healthy windows of white noise only, read in few orders: the margin over the tail sets the band's threshold
+    template = np.cos(2 * np.pi * 2 * ZP * np.arange(POINTS) / POINTS) + 0.3 * shaft_pattern(POINTS, 6)
+    baseline = learn_tooth_baseline(list(band_noise(rng, 3 * HORIZONS[0], slice(0), 1.0) + template), ZP)
+    band = np.array(baseline.band_weights)
+    assert baseline.band_thresholds[0][1] > 1.5 * baseline.thresholds[0][1]  # a long tail in the band
+    assert baseline.band_thresholds[0][1] == pytest.approx(MARGIN * gaussian_departure(
+        band ** 2 * np.mean(np.abs(np.fft.rfft(band_noise(rng, 4000, slice(0), 1.0), axis=-1)) ** 2, axis=0),
+        POINTS, ZP, np.random.default_rng(1)), rel=0.1)
+
+
+def test_a_tooth_baseline_s_mesh_band_round_trips_and_a_damaged_one_is_refused():
+    baseline = ToothBaseline((1.0, 2.0, 3.0), ((5, 2.5), (10, 2.0)), 120, order_weights=(1.0, 1.0),
+                             band_weights=(0.0, 1.4), band_thresholds=((5, 4.0), (10, 3.5)))
+    assert ToothBaseline.from_dict(baseline.to_dict()) == baseline
+    bare = baseline.to_dict()
+    del bare["band_weights"], bare["band_thresholds"]
+    assert ToothBaseline.from_dict(bare).band_weights == ()  # saved before the band: all orders only
+    message = ("the baseline's mesh band is not 2 finite non-negative weights, not all zero, with a positive "
+               "threshold for each of its horizons")
+    for damaged in (dict(band_weights=[1.0]), dict(band_weights=[0.0, 0.0]), dict(band_weights=[-1.0, 2.0]),
+                    dict(band_weights=[1.0, float("nan")]), dict(band_thresholds=[[5, 4.0]]),
+                    dict(band_thresholds=[[5, 4.0], [10, 0.0]]), dict(band_weights=[])):
+        with pytest.raises(ValueError) as refused:
+            ToothBaseline.from_dict(dict(baseline.to_dict(), **damaged))
+        assert str(refused.value) == message

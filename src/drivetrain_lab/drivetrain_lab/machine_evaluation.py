@@ -104,6 +104,7 @@ def evaluate(out: Path, specs: list[RunSpec], version: str) -> dict:
                              "outcomes": window_outcomes(after),
                              "learned": learned.baseline is not None,
                              "tooth_thresholds": tooth.thresholds if tooth else (),
+                             "band_thresholds": tooth.band_thresholds if tooth else (),
                              "tooth_worst": max((r["tooth_departure"] / r["tooth_departure_threshold"] for r in after),
                                                 default=float("nan"))},
                  "faults": {}}
@@ -149,7 +150,9 @@ def write_report(results: dict, operating: dict, path: Path, seconds: float) -> 
              "the same machine under the same condition judged against them: the features' distance from its"
              " healthy windows, and the tooth"
              " trend (a pinion pitch's departure from its healthy synchronous average, the wheel's taken out, over "
-             "the last judged windows; `fault_detector_node/tooth_trend.py`). A departing tooth is named by its "
+             "the last judged windows, read in all orders and, where the healthy period was declared at one "
+             "speed, in the mesh band too, each against its own threshold; `fault_detector_node/tooth_trend.py`). "
+             "A departing tooth is named by its "
              "departure's shape where that is as alike one of the tooth signatures as the calibration's machines are"
              " to each other (`make calibrate`'s `drivetrain_lab.tooth_calibration`: paper_realistic seeds 11-14 "
              "at 50, 55 and 60 Hz, never judged here); otherwise its features type it, or it is 'fault, type "
@@ -163,6 +166,8 @@ def write_report(results: dict, operating: dict, path: Path, seconds: float) -> 
                   f"{percent(h['baseline']['detected'])} % of {h['baseline']['judged']} against its own baseline "
                   f"({'learned' if h['learned'] else 'NOT learned'}). The tooth trend's thresholds: "
                   + ", ".join(f"{t:.2f} over {n} windows" for n, t in h["tooth_thresholds"])
+                  + ("; in the mesh band " + ", ".join(f"{t:.2f}" for _, t in h["band_thresholds"])
+                     if h["band_thresholds"] else "; no mesh band (declared at speeds that differ)")
                   + f"; the healthy departure after learning at most {percent(h['tooth_worst'])} % of its "
                   "threshold.", "",
                   "| fault | judged (cal / own) | detected % (cal / own) | own: detected % from window "

@@ -321,7 +321,7 @@ def tooth_verdict(verdict: Verdict, found: Departure, signatures: ToothSignature
     if not found.departs:
         return verdict
     evidence = (f"a tooth departs from this machine's healthy average ({found.departure:.1f} > "
-                f"{found.threshold:.1f} over the last {found.windows} windows)")
+                f"{found.threshold:.1f} over the last {found.windows} windows, in {found.weighting})")
     shape = "" if found.shape_windows in (None, found.windows) else \
         f", its shape from the {found.shape_windows} of them at this speed"
     if signatures is not None:

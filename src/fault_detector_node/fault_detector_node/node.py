@@ -210,8 +210,9 @@ class FaultDetectorNode(Node):
             "entry_transient_deficit": features.entry_transient_deficit,
             **({key: fields[key] for key in ("healthy_distance", "healthy_distance_threshold")}
                if not event.unjudged else {}),
-            **({"tooth_departure": event.tooth.departure, "tooth_departure_threshold": event.tooth.threshold}
-               if event.tooth else {}),
+            **({"tooth_departure": event.tooth.departure, "tooth_departure_threshold": event.tooth.threshold,
+                "tooth_departure_horizon_windows": event.tooth.horizon,
+                "tooth_departure_reading": event.tooth.weighting} if event.tooth else {}),
             **({key: fields[key] for key in ("change_score", "change_fraction", "consistent_fraction")}
                if event.change else {}),
             "window_first_sample_index": event.window_start, **current_diagnostics(event.current)},

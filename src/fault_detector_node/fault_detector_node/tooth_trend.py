@@ -22,6 +22,13 @@ the rates are in docs/machine_evaluation.md):
   its spread in a few bands of orders, a crack spreads over all of them), and read as the largest energy over
   ``SPAN`` adjacent pitches over the median such energy: noise lowers both alike, a crack raises one. A crack
   that stands under the healthy spread of 5 windows stands over that of 40.
+- Where the healthy average was declared at one speed, the departure is read a second time in the mesh band
+  (``band_weights``): a local tooth fault modulates the mesh vibration, so its departure's power lies around the
+  mesh harmonics the healthy average holds most of, and there each order is weighed by its expected power over
+  the healthy spread (Eckart's weighting). On paper_realistic an early crack's departure stands over the healthy
+  spread in orders 30-60 (the 2nd and 3rd mesh harmonics), 0.1-0.8 of it in one window, and at about 0.03 (the
+  estimate's own noise) elsewhere; a ±10 % random load raises the spread there fourfold, and whitened over all
+  orders the crack no longer stands out. A tooth departs where either reading exceeds its own threshold.
 """
 from __future__ import annotations
 
@@ -44,6 +51,10 @@ HORIZONS = (5, 10, 20, 40)
 OTHERS_PER_JUDGED = 2  # declared windows outside a judged span, per window in it, to learn a horizon's threshold
 SPAN = 2  # adjacent pitches a departure is summed over: a tooth is in mesh for about 1.6 pitches
 MARGIN = 1.3  # the threshold over the largest departure of the declared windows, each against the others
+# In the mesh band, over the departure that 1 in 1000 Gaussian deviations of their spectrum exceed where that is
+# larger, from NULL_DRAWS of them (``gaussian_departure``)
+NULL_QUANTILE = 0.999
+NULL_DRAWS = 4000
 # A departure's signature: the departing span with three pitches either side (a tooth's mesh rings on into the
 # next pitches), resampled to the same points per pitch on any machine
 SIGNATURE_PITCHES = SPAN + 6
@@ -55,20 +66,53 @@ SPEED_SPAN = 0.05
 SPEED_BANDWIDTH = 0.005
 
 
-def order_weights(deviations: np.ndarray, pinion_teeth: int) -> np.ndarray:
-    """The weight of each order (the rfft bins of a turn) in a departure: the inverse root of the healthy
-    ``deviations``' mean power there (rows: declared windows, each less the healthy average at its speed),
-    smoothed over ``pinion_teeth`` orders either side (one mesh order: a weight follows a band, not one line) and
-    floored at its median (an order the healthy windows hardly hold is not raised over the others), scaled to an
-    rms of 1. Whitened so, a departure spread over many orders stands out of a spread held in a few."""
-    power = np.mean(np.abs(np.fft.rfft(deviations, axis=-1)) ** 2, axis=0)
+# The two readings of a departure (``Departure.weighting``)
+ALL_ORDERS = "all orders"  # whitened by the healthy spread (``order_weights``)
+MESH_BAND = "the mesh band"  # a local fault's expected power over the healthy spread (``band_weights``)
+
+
+def smoothed_power(power: np.ndarray, pinion_teeth: int) -> np.ndarray:
+    """``power`` (one value per order) averaged over ``pinion_teeth`` orders either side, reflected at the ends:
+    one mesh order, so that a weight follows a band, not one line."""
     half = min(pinion_teeth, power.shape[0] - 1)
-    smoothed = np.convolve(np.pad(power, half, mode="reflect"), np.full(2 * half + 1, 1.0 / (2 * half + 1)), "valid")
-    floored = np.maximum(smoothed, float(np.median(smoothed)))
-    if not floored.max() > 0:  # a silent machine: every order alike
-        return np.ones(power.shape[0])
-    weights = 1.0 / np.sqrt(floored)
-    return weights / np.sqrt(np.mean(weights ** 2))
+    return np.convolve(np.pad(power, half, mode="reflect"), np.full(2 * half + 1, 1.0 / (2 * half + 1)), "valid")
+
+
+def healthy_spread(deviations: np.ndarray, pinion_teeth: int) -> np.ndarray:
+    """The healthy ``deviations``' mean power at each order (rows: declared windows, each less the healthy average
+    at its speed), smoothed (``smoothed_power``) and floored at its median: an order the healthy windows hardly
+    hold is not raised over the others."""
+    smoothed = smoothed_power(np.mean(np.abs(np.fft.rfft(deviations, axis=-1)) ** 2, axis=0), pinion_teeth)
+    return np.maximum(smoothed, float(np.median(smoothed)))
+
+
+def unit_rms(weights: np.ndarray) -> np.ndarray:
+    """``weights`` scaled to an rms of 1; every order alike where they are all zero (a silent machine)."""
+    scale = float(np.sqrt(np.mean(weights ** 2)))
+    return weights / scale if scale > 0 else np.ones(weights.shape[0])
+
+
+def order_weights(deviations: np.ndarray, pinion_teeth: int) -> np.ndarray:
+    """The weight of each order (the rfft bins of a turn) in a departure: the inverse root of the healthy spread
+    (``healthy_spread``), scaled to an rms of 1. Whitened so, a departure spread over many orders stands out of a
+    spread held in a few."""
+    spread = healthy_spread(deviations, pinion_teeth)
+    return unit_rms(np.divide(1.0, np.sqrt(spread), out=np.zeros_like(spread), where=spread > 0))
+
+
+def band_weights(deviations: np.ndarray, template: np.ndarray, pinion_teeth: int) -> np.ndarray:
+    """The weight of each order in a departure read in the mesh band: the root of a local fault's expected power
+    there over the healthy spread (``healthy_spread``), scaled to an rms of 1. A fault confined to a pitch or two
+    modulates the mesh vibration, which puts its power in sidebands over about a mesh order around the harmonics
+    the healthy average ``template`` holds: expected in proportion to the template's synchronous power (its power
+    less the share of the spread the average of the ``deviations``' windows keeps) smoothed over a mesh order
+    (``smoothed_power``). Weighing an order by that root over the spread is Eckart's filter (C. H. Knapp and
+    G. C. Carter, IEEE Trans. ASSP 24(4), 1976, its Eckart weighting), which maximises a weak signal's deflection
+    of a quadratic detector over noise of the same spectra."""
+    spread = healthy_spread(deviations, pinion_teeth)
+    kept = np.mean(np.abs(np.fft.rfft(deviations, axis=-1)) ** 2, axis=0) / deviations.shape[0]
+    expected = smoothed_power(np.maximum(np.abs(np.fft.rfft(template)) ** 2 - kept, 0.0), pinion_teeth)
+    return unit_rms(np.divide(np.sqrt(expected), spread, out=np.zeros_like(spread), where=spread > 0))
 
 
 def weighted(deviation: np.ndarray, weights: np.ndarray | None) -> np.ndarray:
@@ -216,7 +260,9 @@ class ToothBaseline:
     with speed (the structure's resonances ring over more of a turn at a higher speed, and the mesh harmonics
     sweep through them): the baseline then keeps the declared windows' averages (aligned onto ``template``) and
     their shaft frequencies, and the average at a speed is their local regression there (``speed_weights``).
-    ``order_weights`` weigh a departure's orders (``order_weights()``); a baseline without them weighs all alike."""
+    ``order_weights`` weigh a departure's orders (``order_weights()``); a baseline without them weighs all alike.
+    ``band_weights`` and ``band_thresholds`` read it in the mesh band too (``band_weights()``, one threshold per
+    horizon of ``thresholds``); a baseline without them, or declared at speeds that differ, reads all orders only."""
 
     template: tuple[float, ...]
     thresholds: tuple[tuple[int, float], ...]  # (horizon [windows], threshold [-]), shortest first
@@ -224,15 +270,19 @@ class ToothBaseline:
     declared_averages: tuple[tuple[float, ...], ...] = ()  # empty where the declared speed was steady
     declared_speeds: tuple[float, ...] = ()  # [Hz] their shaft frequencies
     order_weights: tuple[float, ...] = ()  # one per rfft bin of a turn
+    band_weights: tuple[float, ...] = ()  # one per rfft bin of a turn
+    band_thresholds: tuple[tuple[int, float], ...] = ()  # as ``thresholds``, read in the mesh band
 
     def to_dict(self) -> dict:
         return {"template": list(self.template), "thresholds": [list(t) for t in self.thresholds],
                 "windows": self.windows, "declared_averages": [list(a) for a in self.declared_averages],
-                "declared_speeds": list(self.declared_speeds), "order_weights": list(self.order_weights)}
+                "declared_speeds": list(self.declared_speeds), "order_weights": list(self.order_weights),
+                "band_weights": list(self.band_weights), "band_thresholds": [list(t) for t in self.band_thresholds]}
 
     @classmethod
     def from_dict(cls, data: dict, points: int | None = None) -> "ToothBaseline":
-        """ValueError names what is wrong. A baseline saved without declared averages holds at any speed alike."""
+        """ValueError names what is wrong. A baseline saved without declared averages holds at any speed alike; one
+        saved without band weights reads all orders only."""
         if data.get("speed_terms"):
             raise ValueError("the baseline's tooth average follows the speed by polynomial terms, which this "
                              "detector does not read: declare the healthy period again")
@@ -243,6 +293,8 @@ class ToothBaseline:
             averages = tuple(tuple(float(v) for v in a) for a in data.get("declared_averages", ()))
             speeds = tuple(float(v) for v in data.get("declared_speeds", ()))
             weights = tuple(float(v) for v in data.get("order_weights", ()))
+            band = tuple(float(v) for v in data.get("band_weights", ()))
+            band_thresholds = tuple((int(h), float(t)) for h, t in data.get("band_thresholds", ()))
         except (KeyError, TypeError, ValueError) as error:
             raise ValueError(f"the baseline's tooth average is incomplete or malformed ({type(error).__name__}: "
                              f"{error})") from None
@@ -258,10 +310,16 @@ class ToothBaseline:
                             min(weights) > 0):
             raise ValueError(f"the baseline's order weights are not {len(template) // 2 + 1} positive finite "
                              "weights, one for each order of its average")
+        if (band or band_thresholds) and not (
+                len(band) == len(template) // 2 + 1 and np.all(np.isfinite(band)) and min(band) >= 0 and
+                max(band) > 0 and [h for h, _ in band_thresholds] == [h for h, _ in thresholds] and
+                all(t > 0 for _, t in band_thresholds)):
+            raise ValueError(f"the baseline's mesh band is not {len(template) // 2 + 1} finite non-negative weights, "
+                             "not all zero, with a positive threshold for each of its horizons")
         if points is not None and len(template) != points:
             raise ValueError(f"the baseline's tooth average has {len(template)} points a turn, this detector takes "
                              f"{points}: learn it again")
-        return cls(template, thresholds, windows, averages, speeds, weights)
+        return cls(template, thresholds, windows, averages, speeds, weights, band, band_thresholds)
 
 
 def windows_to_learn(horizon: int) -> int:
@@ -296,6 +354,16 @@ def speed_weights(at: float, speeds: np.ndarray, excluded: slice | None = None) 
     return kernel * (s2 - s1 * distance) / determinant
 
 
+def gaussian_departure(power: np.ndarray, points: int, pinion_teeth: int, rng: np.random.Generator) -> float:
+    """The NULL_QUANTILE of the departure of Gaussian deviations of ``points`` a turn whose mean power at each order
+    (rfft bin) is ``power``, from NULL_DRAWS of them. The declared spans' own largest departure, over a few
+    hundred spans that overlap, understates the tail of a reading held in a few orders (the mesh band: a few
+    degrees of freedom a span); Gaussian deviations of their spectrum show that tail."""
+    spectra = np.sqrt(0.5 * power) * (rng.standard_normal((NULL_DRAWS, power.shape[0])) +
+                                      1j * rng.standard_normal((NULL_DRAWS, power.shape[0])))
+    return float(np.quantile(departures_of(np.fft.irfft(spectra, points, axis=-1), pinion_teeth), NULL_QUANTILE))
+
+
 def learn_tooth_baseline(averages: list[np.ndarray], pinion_teeth: int,
                          shaft_frequencies: list[float] | None = None) -> ToothBaseline:
     """The baseline of the declared windows' pinion averages (in order), at the windows' ``shaft_frequencies``
@@ -303,7 +371,14 @@ def learn_tooth_baseline(averages: list[np.ndarray], pinion_teeth: int,
     regress on the speed (``speed_weights``), and the order weights of their departures from it (``order_weights``).
     The threshold of each horizon it can learn (``learnable``): MARGIN over the largest weighted departure of any
     that many consecutive declared windows from the average of all the others (at each window's speed), which is
-    what a later healthy window is judged by (an average that held the windows judged would flatter them)."""
+    what a later healthy window is judged by (an average that held the windows judged would flatter them). At one
+    speed the mesh band too (``band_weights``), with its own thresholds, learnt alike but over the Gaussian tail
+    of those departures' spectrum where that is larger (``gaussian_departure``): whitened over all orders a span
+    holds hundreds of degrees of freedom and the margin over the declared spans covers the tail of their
+    departure (no false alarm in all orders on any machine of docs/machine_evaluation.md or
+    docs/outside_evaluation.md), in the band a few. Not at speeds that differ: there the band holds the harmonics
+    whose change with speed the regression follows least well (on paper_realistic's 60-50-60 Hz sweep the band
+    alarmed in 10 % of one machine's later healthy windows, all orders in none)."""
     horizons = learnable(len(averages))
     if not horizons:
         raise ValueError(f"the tooth average needs at least {windows_to_learn(HORIZONS[0])} declared "
@@ -331,26 +406,37 @@ def learn_tooth_baseline(averages: list[np.ndarray], pinion_teeth: int,
         def others(judged: slice) -> np.ndarray:  # the mean without the judged span
             at = ones[judged]
             return at @ np.linalg.solve(gram - at.T @ at, moments - at.T @ onto_template[judged])
-    weights = order_weights(onto_template - fitted, pinion_teeth)
-    thresholds = []
-    for horizon in horizons:
-        worst = 0.0
-        for first in range(count - horizon + 1):
-            judged = slice(first, first + horizon)
-            deviation = (onto_template[judged] - others(judged)).mean(axis=0)
-            worst = max(worst, departure(weighted(deviation, weights), pinion_teeth))
-        thresholds.append((horizon, MARGIN * worst))
+    healthy = onto_template - fitted
+    weights = order_weights(healthy, pinion_teeth)
+    band = None if varied else band_weights(healthy, fitted, pinion_teeth)
+    readings = np.array([weights] if band is None else [weights, band])  # all orders, the mesh band
+    limits = np.zeros((len(horizons), readings.shape[0]))
+    rng = np.random.default_rng(0)  # the same baseline from the same windows
+    for row, horizon in enumerate(horizons):
+        spans = np.array([(onto_template[judged] - others(judged)).mean(axis=0) for judged in
+                          (slice(first, first + horizon) for first in range(count - horizon + 1))])
+        for column, reading in enumerate(readings):
+            read = weighted(spans, reading)
+            worst = float(departures_of(read, pinion_teeth).max())
+            if column:  # the mesh band: a few degrees of freedom a span, a tail the spans do not show
+                power = np.mean(np.abs(np.fft.rfft(read, axis=-1)) ** 2, axis=0)
+                worst = max(worst, gaussian_departure(power, read.shape[-1], pinion_teeth, rng))
+            limits[row, column] = MARGIN * worst
+    thresholds = tuple((h, float(t)) for h, t in zip(horizons, limits[:, 0]))
+    band_part = {} if band is None else {"band_weights": tuple(map(float, band)), "band_thresholds": tuple(
+        (h, float(t)) for h, t in zip(horizons, limits[:, 1]))}
     kept = tuple(map(float, weights))
     if varied:
-        return ToothBaseline(tuple(map(float, template)), tuple(thresholds), count,
+        return ToothBaseline(tuple(map(float, template)), thresholds, count,
                              tuple(tuple(map(float, a)) for a in onto_template), tuple(map(float, speeds)), kept)
-    return ToothBaseline(tuple(map(float, np.linalg.solve(gram, moments)[0])), tuple(thresholds), count,
-                         order_weights=kept)
+    return ToothBaseline(tuple(map(float, np.linalg.solve(gram, moments)[0])), thresholds, count,
+                         order_weights=kept, **band_part)
 
 
 @dataclass(frozen=True)
 class Departure:
-    """The trend's strongest evidence: the horizon whose departure stands highest over its threshold."""
+    """The trend's strongest evidence: the horizon and reading (``weighting``) whose departure stands highest over
+    its threshold."""
 
     departure: float
     threshold: float
@@ -361,6 +447,7 @@ class Departure:
     # steady speeds, while a departure's shape changes with speed as the healthy average does (``ToothBaseline``)
     deviation: np.ndarray = field(default=None, compare=False, repr=False)
     shape_windows: int | None = None  # the windows ``deviation`` averages (None: every one of ``windows``)
+    weighting: str = ALL_ORDERS  # ALL_ORDERS or MESH_BAND
 
     @property
     def departs(self) -> bool:
@@ -375,7 +462,11 @@ class ToothTrend:
         self._template = np.array(baseline.template)
         self._averages = np.array(baseline.declared_averages)
         self._speeds = np.array(baseline.declared_speeds)
-        self._weights = np.array(baseline.order_weights) if baseline.order_weights else None
+        # each reading's weights (None: every order alike) and thresholds
+        self._readings = [(ALL_ORDERS, np.array(baseline.order_weights) if baseline.order_weights else None,
+                           baseline.thresholds)]
+        if baseline.band_weights:
+            self._readings.append((MESH_BAND, np.array(baseline.band_weights), baseline.band_thresholds))
         self._deviations: deque = deque(maxlen=max(h for h, _ in baseline.thresholds))
         self._window_speeds: deque = deque(maxlen=self._deviations.maxlen)  # [Hz] each deviation's window's
 
@@ -402,16 +493,19 @@ class ToothTrend:
         self._window_speeds.append(shaft_frequency)
         recent = np.array(self._deviations)
         at_speed = np.abs(np.array(self._window_speeds) - shaft_frequency) <= 0.5 * SPEED_SPAN * shaft_frequency
-        read = [(horizon, threshold) for i, (horizon, threshold) in enumerate(self.baseline.thresholds)
-                if not i or recent.shape[0] >= horizon]
-        means = np.array([recent[-horizon:].mean(axis=0) for horizon, _ in read])
-        departures = departures_of(weighted(means, self._weights), self.pinion_teeth)
-        found = []
-        for (horizon, threshold), d, mean in zip(read, departures, means):
+        read = [i for i, (horizon, _) in enumerate(self.baseline.thresholds) if not i or recent.shape[0] >= horizon]
+        horizons = [self.baseline.thresholds[i][0] for i in read]
+        means = np.array([recent[-horizon:].mean(axis=0) for horizon in horizons])
+        shapes = []
+        for horizon, mean in zip(horizons, means):
             near = at_speed[-horizon:]
-            shape = mean if near.all() else recent[-horizon:][near].mean(axis=0)
-            found.append(Departure(float(d), threshold, horizon, min(horizon, recent.shape[0]), shape,
-                                   int(near.sum())))
+            shapes.append((mean if near.all() else recent[-horizon:][near].mean(axis=0), int(near.sum())))
+        found = []
+        for weighting, weights, thresholds in self._readings:
+            departures = departures_of(weighted(means, weights), self.pinion_teeth)
+            for i, horizon, d, (shape, near) in zip(read, horizons, departures, shapes):
+                found.append(Departure(float(d), thresholds[i][1], horizon, min(horizon, recent.shape[0]), shape,
+                                       near, weighting))
         return max(found, key=lambda d: d.departure / d.threshold)
 
     @property
