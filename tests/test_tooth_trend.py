@@ -5,13 +5,14 @@ import pytest
 from fault_detector_node.classifier import Verdict
 from fault_detector_node.labels import FaultLabel, VerdictKind
 from fault_detector_node.monitor import tooth_verdict
+from fault_detector_node import tooth_trend
 from fault_detector_node.tooth_trend import (ALL_ORDERS, HORIZONS, MARGIN, MESH_BAND, NULL_QUANTILE,
                                              SIGNATURE_PITCHES, SIGNATURE_POINTS, SPAN, SPEED_BANDWIDTH, SPEED_SPAN,
                                              Departure, ToothBaseline, ToothSignatures, ToothTrend, aligned,
                                              band_weights, departure, departures_of, gaussian_departure,
-                                             learn_tooth_baseline, learnable, order_weights, pinion_average,
-                                             pinion_turns, signature, similarity, span_energies, speed_weights,
-                                             template_of, weighted)
+                                             healthy_spread, learn_tooth_baseline, learnable, order_weights,
+                                             pinion_average, pinion_turns, signature, similarity, smoothed_power,
+                                             span_energies, speed_weights, template_of, weighted)
 from helpers.pinion import PER_PITCH, POINTS, ZP, ZW, mesh, shaft_pattern, tooth_departure, window
 
 FR = 29.6  # [Hz] the shaft frequency the windows are judged at
@@ -597,8 +598,10 @@ def test_a_crack_hidden_in_all_orders_by_a_resonance_departs_in_the_mesh_band():
 def test_a_mesh_band_threshold_is_at_least_the_margin_over_the_gaussian_tail_of_its_spans_spectrum():
     rng = np.random.default_rng(33)
     flat = np.ones(POINTS // 2 + 1)
-    drawn = np.quantile(departures_of(rng.standard_normal((20000, POINTS)), ZP), NULL_QUANTILE)
-    assert gaussian_departure(flat, POINTS, ZP, np.random.default_rng(0)) == pytest.approx(drawn, rel=0.1)
+    white = departures_of(rng.standard_normal((20000, POINTS)), ZP)
+    drawn = np.quantile(white, NULL_QUANTILE)
+    # the two estimates' own sampling error: 0.6 % here (draws of another shape of spectrum: 6 %)
+    assert gaussian_departure(flat, POINTS, ZP, np.random.default_rng(0)) == pytest.approx(drawn, rel=0.03)
     assert gaussian_departure(1e4 * flat, POINTS, ZP, np.random.default_rng(0)) == pytest.approx(
         gaussian_departure(flat, POINTS, ZP, np.random.default_rng(0)), rel=1e-9)  # scale-free
     narrow = np.where(np.abs(np.arange(POINTS // 2 + 1) - 2 * ZP) <= 5, 1.0, 0.0)
@@ -628,3 +631,50 @@ def test_a_tooth_baseline_s_mesh_band_round_trips_and_a_damaged_one_is_refused()
         with pytest.raises(ValueError) as refused:
             ToothBaseline.from_dict(dict(baseline.to_dict(), **damaged))
         assert str(refused.value) == message
+    longer = dict(baseline.to_dict(), template=[1.0, 2.0, 3.0, 4.0], order_weights=[1.0] * 3)
+    with pytest.raises(ValueError, match="the baseline's mesh band is not 3 finite"):
+        ToothBaseline.from_dict(dict(longer, band_weights=[0.5, 0.5]))
+    small = ToothBaseline((1.0, 2.0, 3.0, 4.0), ((5, 2.5),), 120, order_weights=(1.0,) * 3,
+                          band_weights=(0.0, 0.5, 0.2), band_thresholds=((5, 0.5),))  # any positive scale
+    assert ToothBaseline.from_dict(small.to_dict()) == small
+
+
+def test_gaussian_departures_are_drawn_from_gaussian_deviations_of_the_spectrum_of_any_turn(monkeypatch):
+    monkeypatch.setattr(tooth_trend, "NULL_QUANTILE", 0.5)
+    white = departures_of(np.random.default_rng(35).standard_normal((20000, POINTS)), ZP)
+    median = gaussian_departure(np.ones(POINTS // 2 + 1), POINTS, ZP, np.random.default_rng(0))
+    assert median == pytest.approx(np.median(white), rel=0.01)  # 0.1 %; heavy-tailed spectra's draws: 2 %
+    odd = ZP * 49  # a turn of an odd number of points: its rfft's length does not give it back
+    assert gaussian_departure(np.ones(odd // 2 + 1), odd, ZP, np.random.default_rng(0)) == pytest.approx(
+        np.median(departures_of(np.random.default_rng(36).standard_normal((20000, odd)), ZP)), rel=0.01)
+
+
+def test_a_turn_of_an_odd_number_of_points_learns_both_readings():
+    odd = ZP * 49
+    rng = np.random.default_rng(37)
+    angle = 2 * np.pi * np.arange(odd) / odd
+    averages = [np.cos(ZP * angle) + 0.3 * np.cos(angle + 0.2) + 0.05 * rng.standard_normal(odd)
+                for _ in range(3 * HORIZONS[0])]
+    baseline = learn_tooth_baseline(averages, ZP)
+    assert len(baseline.band_weights) == odd // 2 + 1 and len(baseline.band_thresholds) == 1
+
+
+def test_band_weights_expect_the_template_s_power_less_the_share_of_the_spread_its_windows_keep():
+    """The declared average holds 1/count of the declared windows' spread: that share is not a fault's."""
+    rng = np.random.default_rng(34)
+    count = 400
+    deviations = 0.1 * band_noise(rng, count, slice(250, 350), 2.0)  # four times the spread at orders 250-350
+    kept = np.mean(np.abs(np.fft.rfft(deviations, axis=-1)) ** 2, axis=0) / count
+    spectrum = np.zeros(POINTS // 2 + 1, complex)
+    spectrum[100], spectrum[300] = np.sqrt(2 * kept[100]), np.sqrt(5 * kept[300])  # 1 and 4 shares over their own
+    weights = band_weights(deviations, np.fft.irfft(spectrum, POINTS), ZP)
+    spread = healthy_spread(deviations, ZP)  # under 1 everywhere: a quiet machine's weights alike
+    assert spread.max() < 1
+    expected = np.sqrt(4 * kept[300] / kept[100]) * spread[100] / spread[300]
+    assert weights[300] / weights[100] == pytest.approx(expected, rel=1e-9)
+    assert weights[200] == 0.0  # a mesh order from either line: no power expected
+
+
+def test_a_short_turn_s_power_is_smoothed_over_all_its_orders_reflected():
+    assert np.allclose(smoothed_power(np.array([1.0, 2.0, 4.0]), ZP), [2.6, 2.2, 2.0])  # [4 2 1 2 4 2 1] in fives
+    assert np.allclose(smoothed_power(np.arange(60.0), 2), np.r_[1.2, 1.4, np.arange(2.0, 58.0), 57.6, 57.8])

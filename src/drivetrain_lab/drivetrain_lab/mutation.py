@@ -467,31 +467,32 @@ EXPLANATIONS: dict[str, dict[str, str]] = {
                                         "gives the same bins",
     },
     "tooth_trend": {
-        **_same("equivalent: a turn holds 48 points a pitch (an even number), and an even signal's inverse real "
-                "FFT has the default length", "x_aligned#56", "x_aligned#58", "x_weighted#3", "x_weighted#6"),
         **_same("equivalent: the signatures are 384 points, zero-padded to 576 (even), the default length of "
                 "the inverse real FFT of their 289 bins", "x_similarities#9", "x_similarities#12"),
         **_same("equivalent: numpy's FFTs, median and max take the last axis unless told, and every caller passes "
                 "2-D rows, whose axis 1 is the last", "x_correlation_spectra#7", "x_correlation_spectra#9",
                 "x_correlation_spectra#11", "x_similarities#13", "x_similarities#19", "x_similarities#21",
                 "x_departures_of#10", "x_departures_of#11", "x_departures_of#15", "x_weighted#7", "x_weighted#12",
-                "x_order_weights#11", "x_order_weights#12"),
+                "x_healthy_spread#15", "x_healthy_spread#16", "x_band_weights#17", "x_band_weights#18",
+                "x_learn_tooth_baseline#129", "x_learn_tooth_baseline#130", "x_learn_tooth_baseline#147",
+                "x_gaussian_departure#27", "x_gaussian_departure#28"),
         **_same("equivalent: numpy takes any negative size in reshape as the one to infer", "x_span_energies#12",
                 "x_wheel_sums#12", "x_pinion_turns#60"),
-        **_same("equivalent: a turn holds 48 points a pitch, far more orders than the pinion's teeth, so the "
-                "smoothing band is pinion_teeth orders either side whatever the mutant's bound",
-                "x_order_weights#21", "x_order_weights#23"),
-        **_same("equivalent: a constant factor on the smoothed power (or on the weights) cancels in the weights' "
-                "rms normalisation", "x_order_weights#47", "x_order_weights#48", "x_order_weights#49",
-                "x_order_weights#50", "x_order_weights#51", "x_order_weights#52", "x_order_weights#69"),
+        "x_order_weights#15": "equivalent: a constant factor on the weights cancels in their rms normalisation",
+        "x_gaussian_departure#5": "equivalent: a constant factor on the draws' power leaves their departures, "
+                                  "ratios of energies, as they are",
+        "x_gaussian_departure#6": "equivalent: the conjugate spectrum turns each draw back in time, which gives "
+                                  "the same span energies in the reverse order and so the same departure",
+        "x_learn_tooth_baseline#87": "equivalent: a column per order instead of per reading; only the readings' "
+                                     "columns are filled and read",
+        **_same("not told apart by a test: without `out`, numpy leaves the quotient uninitialised where the "
+                "spread is 0, which the median floor leaves only on a machine silent at more than half of the "
+                "orders, as no recording with noise is; numpy's new array held zeros there in every run of the "
+                "silent machine's test", "x_order_weights#9", "x_order_weights#13"),
         **_same("equivalent: the declared shaft frequencies are floats, and the speeds take part only in float "
                 "arithmetic", "x_learn_tooth_baseline#17", "x_learn_tooth_baseline#19"),
         "x_learn_tooth_baseline#29": "equivalent: a declared window was judged, so its shaft made at least "
                                      "MIN_REVOLUTIONS turns in it: no declared speed is 0",
-        "x_learn_tooth_baseline#72": "equivalent: a departure (the largest span energy over the median one) is at "
-                                     "least 1 wherever the median is positive, and 0 only for a deviation that is "
-                                     "exactly zero over half the pitches, which a declared machine's noise never "
-                                     "gives",
         **_same(BOUNDARY, "x_learn_tooth_baseline#32", "x.ToothTrend.add#16"),
         "x_aligned#50": "equivalent: at the correlation's largest value the curvature is negative unless the "
                         "correlation is flat there, as only a silent or constant average makes it, which no "
@@ -500,9 +501,9 @@ EXPLANATIONS: dict[str, dict[str, str]] = {
                               "for declared speeds spread over SPEED_SPAN, orders of magnitude over either bound",
         "x_speed_weights#25": "equivalent: the determinant is either rounding (every window at one distance) or, "
                               "for declared speeds spread over SPEED_SPAN, orders of magnitude over either bound",
-        "x.ToothTrend.__init__#16": "equivalent in what it returns: the last horizon's speeds are the same with the "
+        "x.ToothTrend.__init__#18": "equivalent in what it returns: the last horizon's speeds are the same with the "
                                     "longer history (the bound keeps the memory of a long run)",
-        "x.ToothTrend.add#50": "equivalent: where every window is at the speed, the shape is the mean of the same "
+        "x.ToothTrend.add#41": "equivalent: where every window is at the speed, the shape is the mean of the same "
                                "windows either way",
         "x.ToothSignatures.match#16": "equivalent: every type with a voter starts at the same value, so adding one "
                                       "to each leaves the largest tally where it is",
