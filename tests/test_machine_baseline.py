@@ -15,6 +15,7 @@ from fault_detector_node.labels import VerdictKind
 from fault_detector_node.machine import read_nameplate
 from fault_detector_node.monitor import WindowMonitor
 from fault_detector_node.replay import replay
+from fault_detector_node.tooth_trend import ALL_ORDERS, BAND_WINDOWS, HORIZONS, MESH_BAND
 
 BAGS = Path(__file__).resolve().parents[1] / "bags"
 REPLAY = executable("fault_detector_node", "replay_bag")
@@ -165,12 +166,12 @@ def test_a_stage_2_crack_too_small_for_the_features_departs_from_the_machine_s_o
     learned = replay(str(bags["healthy"]), declare_healthy=20)
     tooth = learned.baseline.tooth
     assert tooth is not None and tooth.windows == 20 and len(tooth.template) == 1008
-    (_, threshold), = tooth.thresholds  # 20 windows learn the 5-window horizon only
-    (_, band_threshold), = tooth.band_thresholds  # and read it in the mesh band too
+    (_, threshold), = tooth.thresholds  # 20 windows learn the 5-window horizon only, in all orders only
+    assert tooth.band_thresholds == ()
     after = [r for r in learned.reports if r["verdict"] != VerdictKind.NO_DATA.value]
     assert len(after) >= 8 and all(r["verdict"] == VerdictKind.HEALTHY.value for r in after)
-    assert all(r["tooth_departure"] < r["tooth_departure_threshold"] for r in after)
-    assert {r["tooth_departure_threshold"] for r in after} <= {threshold, band_threshold}
+    assert max(r["tooth_departure"] for r in after) < threshold
+    assert {r["tooth_departure_threshold"] for r in after} == {threshold}
     judged = [r for r in replay(str(bags["root_fracture_2"]), baseline=learned.baseline).reports
               if r["verdict"] != VerdictKind.NO_DATA.value]
     found = [r for r in judged if r["verdict"] != VerdictKind.HEALTHY.value]
@@ -187,3 +188,34 @@ def test_a_stage_2_crack_too_small_for_the_features_departs_from_the_machine_s_o
     other = WindowMonitor(1.0, 0.5, topics.ACCELERATION_CHANNELS[1], read_nameplate("small_50hz").settings(), None)
     with pytest.raises(ValueError, match="1008 points a turn, this machine's analysis takes 1200"):
         other.use_baseline(learned.baseline)
+
+
+def test_the_node_s_diagnostics_say_which_reading_and_horizon_a_tooth_is_judged_in(tmp_path):
+    sweep = tmp_path / "sweep.yaml"
+    sweep.write_text("drivetrains: [small_50hz]\nfaults: [healthy]\nseeds: [1]\nsettle: 4.0\nduration: 22.0\n")
+    spec, = read_sweep(sweep)
+    write_bag(spec, tmp_path / "healthy")
+    domain = fresh_domain()
+    collector = Collector(domain)
+    detector = start_node("fault_detector_node", domain, healthy_windows=BAND_WINDOWS, drivetrain="small_50hz")
+    player = None
+
+    def tooth_values(c: Collector) -> list[dict]:
+        return [{v.key: v.value for v in s.values} for d in c.diagnostics for s in d.status
+                if any(v.key == "tooth_departure_reading" for v in s.values)]
+    try:
+        assert collector.wait_for(lambda c: c.publishers_of(topics.DETECTOR_REPORT) > 0, 30)
+        assert call(collector, "/fault_detector_node/declare_healthy").success
+        player = start_node("drivetrain_bags", domain, executable_name="player", bag=str(tmp_path / "healthy"),
+                            rate=2.0, listeners=2)
+        assert player.wait(timeout=90) == 0
+        assert collector.wait_for(lambda c: tooth_values(c), 30), [(r.verdict, r.summary) for r in collector.reports]
+    finally:
+        stop(detector)
+        if player is not None:
+            stop(player)
+        collector.close()
+    for values in tooth_values(collector):
+        assert values["tooth_departure_reading"] in (ALL_ORDERS, MESH_BAND)
+        assert values["tooth_departure_horizon_windows"] in (str(HORIZONS[0]), str(HORIZONS[1]))  # 30 learn two
+        assert float(values["tooth_departure"]) < float(values["tooth_departure_threshold"]), values

@@ -6,7 +6,7 @@ from fault_detector_node.classifier import Verdict
 from fault_detector_node.labels import FaultLabel, VerdictKind
 from fault_detector_node.monitor import tooth_verdict
 from fault_detector_node import tooth_trend
-from fault_detector_node.tooth_trend import (ALL_ORDERS, HORIZONS, MARGIN, MESH_BAND, NULL_QUANTILE,
+from fault_detector_node.tooth_trend import (ALL_ORDERS, BAND_WINDOWS, HORIZONS, MARGIN, MESH_BAND, NULL_QUANTILE,
                                              SIGNATURE_PITCHES, SIGNATURE_POINTS, SPAN, SPEED_BANDWIDTH, SPEED_SPAN,
                                              Departure, ToothBaseline, ToothSignatures, ToothTrend, aligned,
                                              band_weights, departure, departures_of, gaussian_departure,
@@ -150,16 +150,34 @@ def test_a_horizon_s_threshold_is_the_margin_over_its_worst_declared_span_agains
     template = template_of(averages)
     deviations = [aligned(a, template) for a in averages]
     assert np.allclose(baseline.template, np.mean(deviations, axis=0))
-    healthy = np.array(deviations) - np.mean(deviations, axis=0)
-    weights, band = order_weights(healthy, ZP), band_weights(healthy, np.mean(deviations, axis=0), ZP)
-    assert np.allclose(baseline.order_weights, weights) and np.allclose(baseline.band_weights, band)
+    weights = order_weights(np.array(deviations) - np.mean(deviations, axis=0), ZP)
+    assert np.allclose(baseline.order_weights, weights)
     horizon = HORIZONS[0]
-    spans = np.array([np.mean(deviations[i:i + horizon], axis=0) - np.mean(deviations[:i] + deviations[i + horizon:],
-                                                                            axis=0)
-                      for i in range(len(averages) - horizon + 1)])
-    assert baseline.thresholds == ((horizon, pytest.approx(span_threshold(spans, weights), rel=1e-9)),)
+    assert baseline.thresholds == ((horizon, pytest.approx(span_threshold(spans_of(deviations, horizon), weights),
+                                                           rel=1e-9)),)
+    assert len(averages) < BAND_WINDOWS and baseline.band_weights == () and baseline.band_thresholds == ()
+
+
+def spans_of(deviations: list[np.ndarray], horizon: int) -> np.ndarray:
+    """Each ``horizon`` consecutive rows' mean less the mean of all the others."""
+    return np.array([np.mean(deviations[i:i + horizon], axis=0) - np.mean(deviations[:i] + deviations[i + horizon:],
+                                                                           axis=0)
+                     for i in range(len(deviations) - horizon + 1)])
+
+
+def test_from_band_windows_declared_at_one_speed_the_mesh_band_is_learnt_as_all_orders_are_over_its_tail():
+    pinion = mesh(POINTS) + 0.3 * shaft_pattern(POINTS, 8)
+    averages = healthy_averages(BAND_WINDOWS, 0.4, pinion, 0.2 * shaft_pattern(PER_PITCH * ZW, 9), seed=8)
+    baseline = learn_tooth_baseline(averages, ZP)
+    template = template_of(averages)
+    deviations = [aligned(a, template) for a in averages]
+    healthy = np.array(deviations) - np.mean(deviations, axis=0)
+    band = band_weights(healthy, np.mean(deviations, axis=0), ZP)
+    assert np.allclose(baseline.band_weights, band)
+    assert [h for h, _ in baseline.band_thresholds] == [h for h, _ in baseline.thresholds] == list(HORIZONS[:2])
+    spans = spans_of(deviations, HORIZONS[0])
     band_threshold = span_threshold(spans, band, np.random.default_rng(0))
-    assert baseline.band_thresholds == ((horizon, pytest.approx(band_threshold, rel=1e-9)),)
+    assert baseline.band_thresholds[0][1] == pytest.approx(band_threshold, rel=1e-9)
     assert band_threshold > span_threshold(spans, band)  # white noise: the band's tail over its spans' largest
 
 
@@ -608,7 +626,7 @@ def test_a_mesh_band_threshold_is_at_least_the_margin_over_the_gaussian_tail_of_
     assert gaussian_departure(narrow, POINTS, ZP, np.random.default_rng(0)) > 2 * drawn  # few orders: a long tail
     # healthy windows of white noise only, read in few orders: the margin over the tail sets the band's threshold
     template = np.cos(2 * np.pi * 2 * ZP * np.arange(POINTS) / POINTS) + 0.3 * shaft_pattern(POINTS, 6)
-    baseline = learn_tooth_baseline(list(band_noise(rng, 3 * HORIZONS[0], slice(0), 1.0) + template), ZP)
+    baseline = learn_tooth_baseline(list(band_noise(rng, BAND_WINDOWS, slice(0), 1.0) + template), ZP)
     band = np.array(baseline.band_weights)
     assert baseline.band_thresholds[0][1] > 1.5 * baseline.thresholds[0][1]  # a long tail in the band
     assert baseline.band_thresholds[0][1] == pytest.approx(MARGIN * gaussian_departure(
@@ -644,6 +662,12 @@ def test_gaussian_departures_are_drawn_from_gaussian_deviations_of_the_spectrum_
     white = departures_of(np.random.default_rng(35).standard_normal((20000, POINTS)), ZP)
     median = gaussian_departure(np.ones(POINTS // 2 + 1), POINTS, ZP, np.random.default_rng(0))
     assert median == pytest.approx(np.median(white), rel=0.01)  # 0.1 %; heavy-tailed spectra's draws: 2 %
+    # a spectrum held in few orders: drawn here by filtering white noise (0.4 %; a non-circular draw's: 1.7 %)
+    narrow = np.where((np.arange(POINTS // 2 + 1) >= 30) & (np.arange(POINTS // 2 + 1) < 60), 1.0, 0.0)
+    filtered = np.fft.irfft(np.fft.rfft(np.random.default_rng(38).standard_normal((20000, POINTS)), axis=-1) *
+                            np.sqrt(narrow), POINTS, axis=-1)
+    assert gaussian_departure(narrow, POINTS, ZP, np.random.default_rng(0)) == pytest.approx(
+        np.median(departures_of(filtered, ZP)), rel=0.01)
     odd = ZP * 49  # a turn of an odd number of points: its rfft's length does not give it back
     assert gaussian_departure(np.ones(odd // 2 + 1), odd, ZP, np.random.default_rng(0)) == pytest.approx(
         np.median(departures_of(np.random.default_rng(36).standard_normal((20000, odd)), ZP)), rel=0.01)
@@ -654,9 +678,9 @@ def test_a_turn_of_an_odd_number_of_points_learns_both_readings():
     rng = np.random.default_rng(37)
     angle = 2 * np.pi * np.arange(odd) / odd
     averages = [np.cos(ZP * angle) + 0.3 * np.cos(angle + 0.2) + 0.05 * rng.standard_normal(odd)
-                for _ in range(3 * HORIZONS[0])]
+                for _ in range(BAND_WINDOWS)]
     baseline = learn_tooth_baseline(averages, ZP)
-    assert len(baseline.band_weights) == odd // 2 + 1 and len(baseline.band_thresholds) == 1
+    assert len(baseline.band_weights) == odd // 2 + 1 and len(baseline.band_thresholds) == 2
 
 
 def test_band_weights_expect_the_template_s_power_less_the_share_of_the_spread_its_windows_keep():

@@ -333,6 +333,12 @@ def windows_to_learn(horizon: int) -> int:
 DECLARED_WINDOWS = windows_to_learn(HORIZONS[-1])
 
 
+# The declared windows the mesh band is read from: its tail is longer than all orders', and the spans of the
+# shortest horizon alone do not show it (over the machines of docs/machine_evaluation.md, healthy windows after 15
+# declared ones alarmed in the band in 8.2 %, in all orders in 2.1 %; after 30, 0.5 % and 1.0 %)
+BAND_WINDOWS = windows_to_learn(HORIZONS[1])
+
+
 def learnable(declared: int) -> tuple[int, ...]:
     """The horizons ``declared`` windows can set a threshold for (``windows_to_learn``)."""
     return tuple(h for h in HORIZONS if declared >= windows_to_learn(h))
@@ -372,13 +378,13 @@ def learn_tooth_baseline(averages: list[np.ndarray], pinion_teeth: int,
     The threshold of each horizon it can learn (``learnable``): MARGIN over the largest weighted departure of any
     that many consecutive declared windows from the average of all the others (at each window's speed), which is
     what a later healthy window is judged by (an average that held the windows judged would flatter them). At one
-    speed the mesh band too (``band_weights``), with its own thresholds, learnt alike but over the Gaussian tail
-    of those departures' spectrum where that is larger (``gaussian_departure``): whitened over all orders a span
-    holds hundreds of degrees of freedom and the margin over the declared spans covers the tail of their
-    departure (no false alarm in all orders on any machine of docs/machine_evaluation.md or
-    docs/outside_evaluation.md), in the band a few. Not at speeds that differ: there the band holds the harmonics
-    whose change with speed the regression follows least well (on paper_realistic's 60-50-60 Hz sweep the band
-    alarmed in 10 % of one machine's later healthy windows, all orders in none)."""
+    speed and from BAND_WINDOWS declared windows on, the mesh band too (``band_weights``), with its own thresholds,
+    learnt alike but over the Gaussian tail of those departures' spectrum where that is larger
+    (``gaussian_departure``): whitened over all orders a span holds hundreds of degrees of freedom and the margin
+    over the declared spans covers the tail of their departure (no false alarm in all orders on any machine of
+    docs/machine_evaluation.md or docs/outside_evaluation.md), in the band a few. Not at speeds that differ: there
+    the band holds the harmonics whose change with speed the regression follows least well (on paper_realistic's
+    60-50-60 Hz sweep the band alarmed in 10 % of one machine's later healthy windows, all orders in none)."""
     horizons = learnable(len(averages))
     if not horizons:
         raise ValueError(f"the tooth average needs at least {windows_to_learn(HORIZONS[0])} declared "
@@ -408,7 +414,7 @@ def learn_tooth_baseline(averages: list[np.ndarray], pinion_teeth: int,
             return at @ np.linalg.solve(gram - at.T @ at, moments - at.T @ onto_template[judged])
     healthy = onto_template - fitted
     weights = order_weights(healthy, pinion_teeth)
-    band = None if varied else band_weights(healthy, fitted, pinion_teeth)
+    band = None if varied or count < BAND_WINDOWS else band_weights(healthy, fitted, pinion_teeth)
     readings = np.array([weights] if band is None else [weights, band])  # all orders, the mesh band
     limits = np.zeros((len(horizons), readings.shape[0]))
     rng = np.random.default_rng(0)  # the same baseline from the same windows
