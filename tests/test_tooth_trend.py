@@ -2,9 +2,15 @@
 import numpy as np
 import pytest
 
-from fault_detector_node.classifier import Verdict
+from drivetrain_model.cosimulation import Cosimulation
+from drivetrain_model.faults import Fault
+from drivetrain_ros import topics
+from drivetrain_ros.waveform import Waveform
+from fault_detector_node.analysis import AnalysisSettings, analyse_window, learn_baseline
+from fault_detector_node.baseline import MachineBaseline
+from fault_detector_node.classifier import FaultClassifier, Verdict
 from fault_detector_node.labels import FaultLabel, VerdictKind
-from fault_detector_node.monitor import tooth_verdict
+from fault_detector_node.monitor import SpeedHistory, WindowMonitor, tooth_verdict
 from fault_detector_node import tooth_trend
 from fault_detector_node.tooth_trend import (ALL_ORDERS, BAND_WINDOWS, HORIZONS, MARGIN, MESH_BAND, NULL_QUANTILE,
                                              SIGNATURE_PITCHES, SIGNATURE_POINTS, SPAN, SPEED_BANDWIDTH, SPEED_SPAN,
@@ -702,3 +708,40 @@ def test_band_weights_expect_the_template_s_power_less_the_share_of_the_spread_i
 def test_a_short_turn_s_power_is_smoothed_over_all_its_orders_reflected():
     assert np.allclose(smoothed_power(np.array([1.0, 2.0, 4.0]), ZP), [2.6, 2.2, 2.0])  # [4 2 1 2 4 2 1] in fives
     assert np.allclose(smoothed_power(np.arange(60.0), 2), np.r_[1.2, 1.4, np.arange(2.0, 58.0), 57.6, 57.8])
+
+
+def test_the_monitor_judges_each_window_s_pinion_average_by_the_machine_s_tooth_trend():
+    """The live node's and the replay's path: each judged window's whole pinion turns, averaged, go to the
+    baseline's tooth trend at the window's shaft frequency, and the report carries what the trend found."""
+    sim = Cosimulation(fault=Fault("root_fracture", 3))
+    rate = sim.gears.sensor.output_rate
+    sim.advance(sim.blocks_of(3.5))  # steady
+    out = sim.advance(sim.blocks_of(4.0))
+    accel = out.samples
+    speed = out.fine.pinion_speed[::int(round(sim.config.integration_rate / 1000.0))]
+    settings, classifier = AnalysisSettings(), FaultClassifier.load()
+    n, fr = int(rate), float(out.fine.pinion_speed.mean() / (2 * np.pi))
+    _, signals = analyse_window(accel[:n, 1], rate, fr)
+    template = pinion_average(signals["angle"], settings.tsa_points, settings.pinion_teeth, settings.wheel_teeth)
+    # declared over two speeds whose averages differ in shape: the average the trend takes follows the speed
+    other = template + 0.2 * np.std(template) * shaft_pattern(template.shape[0], 11)
+    tooth = ToothBaseline(tuple(template), ((HORIZONS[0], 2.0),), 2, (tuple(template), tuple(other)),
+                          (0.97 * fr, 1.03 * fr))
+    monitor = WindowMonitor(1.0, 0.5, topics.ACCELERATION_CHANNELS[1], settings, classifier)
+    monitor.use_baseline(MachineBaseline(learn_baseline([accel[:n, 1]], rate, [fr]), tooth=tooth))
+    assert monitor.tooth_trend.baseline == tooth and monitor.tooth_trend.pinion_teeth == settings.pinion_teeth
+    expected, speeds, judged = ToothTrend(tooth, settings.pinion_teeth), SpeedHistory(), 0
+    step = int(0.5 * rate)
+    for i in range(8):
+        speeds.add(Waveform(speed[i * 500:(i + 1) * 500, None], 1000.0, i * 500, topics.SPEED_CHANNELS, ("",), 0,
+                            run_id=1))
+        accel_block = Waveform(accel[i * step:(i + 1) * step], rate, i * step, topics.ACCELERATION_CHANNELS,
+                               ("",) * len(topics.ACCELERATION_CHANNELS), 0, run_id=1)
+        for event in monitor.add(accel_block, speeds, None):
+            if event.report is None or event.unjudged:
+                continue
+            turns = pinion_turns(event.signals["angle"], settings.tsa_points, settings.pinion_teeth,
+                                 settings.wheel_teeth)
+            assert event.tooth == expected.add(turns.mean(axis=0), event.report[0].shaft_frequency)
+            judged += 1
+    assert judged >= 4
