@@ -26,7 +26,7 @@ from fault_detector_node.labels import FAULT_TYPES, FaultLabel, VerdictKind  # n
 
 from .fleet import add_cluster_arguments, dask_client  # noqa: E402
 from .progress import progress  # noqa: E402
-from .roc import area, best_detection, rate_above, roc, roc_panel  # noqa: E402
+from .roc import ROC_CLASSES, area, best_detection, rate_above, roc, roc_panel, stage_class  # noqa: E402
 from .signatures import ALL_FAULTS, current_windows, featurize, label, operating_grid, record  # noqa: E402
 
 FREQUENCIES = (45.0, 55.0)
@@ -230,8 +230,8 @@ def roc_section(rows) -> list[str]:
     for ax, snr in zip(axes[0], NOISE_DB):
         mine = [r for r in rows if r[2] == snr]
         negatives = [r[4] for r in mine if r[0] == HEALTHY]
-        classes = {"stage 1": [r[4] for r in mine if r[0] != HEALTHY and FaultLabel.parse(r[0]).stage == 1],
-                   "stages 2-4": [r[4] for r in mine if r[0] != HEALTHY and FaultLabel.parse(r[0]).stage > 1]}
+        classes = {cls: [r[4] for r in mine if r[0] != HEALTHY and stage_class(FaultLabel.parse(r[0]).stage) == cls]
+                   for cls in ROC_CLASSES}
         for name, positives in classes.items():
             rate, threshold = best_detection(negatives, positives, 0.01)
             lines.append(f"| {noise_name(snr)} | {len(negatives)} | {rate_above(negatives, 1.0):.1%} | {name} | "

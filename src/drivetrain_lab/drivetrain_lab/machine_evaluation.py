@@ -27,7 +27,7 @@ from fault_detector_node.tooth_trend import DECLARED_WINDOWS, HORIZONS  # noqa: 
 
 from .evaluation import confusion_matrix, confusion_table, predicted_label  # noqa: E402
 from .fleet import RunSpec, add_cluster_arguments, code_version, dask_client, read_sweep, run_sweep, runs_of  # noqa: E402
-from .roc import area, best_detection, rate_above, roc, roc_panel  # noqa: E402
+from .roc import ROC_CLASSES, area, best_detection, rate_above, roc, roc_panel, stage_class  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[3]  # the repository's, from the source tree (the build links to it)
 SWEEPS = ("sweeps/machine_healthy.yaml", "sweeps/machine_faults.yaml")
@@ -212,18 +212,15 @@ def by_condition(results: dict) -> dict:
         group["healthy"] += entry["healthy"]["outcomes"]
         group["pairs"] += [(str(FaultLabel()), predicted) for _, predicted, _ in entry["healthy"]["outcomes"]]
         for fault, r in entry["faults"].items():
-            group[CLASSES[0] if FaultLabel.parse(fault).stage == 1 else CLASSES[1]] += r["outcomes"]
+            group[stage_class(FaultLabel.parse(fault).stage)] += r["outcomes"]
             group["pairs"] += [(fault, predicted) for _, predicted, _ in r["outcomes"]]
     return {key: dict(group) for key, group in groups.items()}
-
-
-CLASSES = ("stage 1", "stages 2-4")  # the fault windows' classes of the ROC curves
 
 
 def scores_of(group: dict) -> tuple[list[float], dict[str, list[float]]]:
     """The detection scores of a ``by_condition`` group: its healthy windows', and each class's."""
     return ([score for score, _, _ in group["healthy"]],
-            {cls: [score for score, _, _ in group.get(cls, ())] for cls in CLASSES})
+            {cls: [score for score, _, _ in group.get(cls, ())] for cls in ROC_CLASSES})
 
 
 def allowed_false_alarms(drivetrain: str) -> float:
@@ -255,7 +252,7 @@ def condition_lines(groups: dict) -> list[str]:
                          f"{percent(rate)} % ({threshold:.2f}) |")
         matrices += [f"### {drivetrain}, {condition(point)}", "", *confusion_table(confusion_matrix(group["pairs"])),
                      ""]
-    outcomes = [o for group in groups.values() for key in ("healthy", *CLASSES) for o in group.get(key, ())]
+    outcomes = [o for group in groups.values() for key in ("healthy", *ROC_CLASSES) for o in group.get(key, ())]
     agree = sum((score > 1.0) == alarmed for score, _, alarmed in outcomes)
     lines += ["", f"The score over 1 and the detector's alarm agree in {agree} of {len(outcomes)} judged windows.", "",
               "Confusion matrices (window counts; columns as in docs/detector_evaluation.md: a class, a type whose "

@@ -38,6 +38,14 @@ def best_detection(negatives, positives, false_alarms: float) -> tuple[float, fl
     return rate_above(positives, threshold), threshold
 
 
+ROC_CLASSES = ("stage 1", "stages 2-4")  # the fault windows' classes of the evaluations' ROC curves
+
+
+def stage_class(stage: int) -> str:
+    """The ROC class of a fault window of ``stage`` (1 to 4)."""
+    return ROC_CLASSES[0] if stage == 1 else ROC_CLASSES[1]
+
+
 COLOURS = ("tab:orange", "tab:blue", "tab:green")
 
 
