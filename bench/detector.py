@@ -6,8 +6,8 @@ the accelerometer, the 1 kHz speed and the 20 kHz stator current streams: each w
 speed stream, analysed and classified, its pinion turns searched for a tooth change, the tooth trend against a
 machine baseline (the baseline's template is a window's own average, which costs the same as a healthy one, with
 thresholds every window departs over, so that every window's departure is matched against the packaged tooth
-signatures, and order weights in all orders and in the mesh band, which cost the same whatever they are), and the
-motor current's sidebands over the same span (on the first channel's monitor).
+signatures, and order weights and healthy directions in all orders and in the mesh band, which cost the same
+whatever they are), and the motor current's sidebands over the same span (on the first channel's monitor).
 """
 import statistics
 import time
@@ -22,7 +22,8 @@ from fault_detector_node.analysis import AnalysisSettings, analyse_window, learn
 from fault_detector_node.baseline import MachineBaseline
 from fault_detector_node.classifier import FaultClassifier
 from fault_detector_node.monitor import SpeedHistory, WindowMonitor, current_history
-from fault_detector_node.tooth_trend import HORIZONS, ToothBaseline, pinion_average
+from fault_detector_node.tooth_trend import (DIRECTIONS_PER, DIRECTIONS_WINDOWS, HORIZONS, ToothBaseline,
+                                             pinion_average)
 
 BLOCK = 0.5  # [s] of each stream per block fed
 WINDOWS = 33  # the first 3 warm up
@@ -48,8 +49,13 @@ def main():
         _, signals = analyse_window(accel[:n, channel], rate, fr)
         template = pinion_average(signals["angle"], settings.tsa_points, settings.pinion_teeth, settings.wheel_teeth)
         orders = template.shape[0] // 2 + 1
-        tooth = ToothBaseline(tuple(template), tuple((h, 1.0) for h in HORIZONS), 1, order_weights=(1.0,) * orders,
-                              band_weights=(1.0,) * orders, band_thresholds=tuple((h, 1.0) for h in HORIZONS))
+        count = DIRECTIONS_WINDOWS // DIRECTIONS_PER
+        directions = tuple(map(tuple, np.linalg.qr(np.random.default_rng(channel).standard_normal(
+            (template.shape[0], count)))[0].T))
+        tooth = ToothBaseline(tuple(template), tuple((h, 1.0) for h in HORIZONS), DIRECTIONS_WINDOWS,
+                              order_weights=(1.0,) * orders, band_weights=(1.0,) * orders,
+                              band_thresholds=tuple((h, 1.0) for h in HORIZONS), order_directions=directions,
+                              band_directions=directions)
         monitor.use_baseline(MachineBaseline(learn_baseline([accel[:n, channel]], rate, [fr]), tooth=tooth))
         for _ in range(HORIZONS[-1]):  # every horizon read
             monitor.tooth_trend.add(template, fr)

@@ -12,13 +12,15 @@ from fault_detector_node.classifier import FaultClassifier, Verdict
 from fault_detector_node.labels import FaultLabel, VerdictKind
 from fault_detector_node.monitor import SpeedHistory, WindowMonitor, tooth_verdict
 from fault_detector_node import tooth_trend
-from fault_detector_node.tooth_trend import (ALL_ORDERS, BAND_WINDOWS, HORIZONS, MARGIN, MESH_BAND, NULL_QUANTILE,
+from fault_detector_node.tooth_trend import (ADJACENT, ALL_ORDERS, BAND_WINDOWS, DIRECTIONS_PER,
+                                             DIRECTIONS_WINDOWS, HORIZONS, MARGIN, MESH_BAND, NULL_QUANTILE,
                                              SIGNATURE_PITCHES, SIGNATURE_POINTS, SPAN, SPEED_BANDWIDTH, SPEED_SPAN,
                                              Departure, ToothBaseline, ToothSignatures, ToothTrend, aligned,
                                              band_weights, departure, departures_of, gaussian_departure,
                                              healthy_spread, learn_tooth_baseline, learnable, order_weights,
-                                             pinion_average, pinion_turns, signature, similarity, smoothed_power,
-                                             span_energies, speed_weights, template_of, weighted)
+                                             pinion_average, pinion_turns, principal_directions, signature,
+                                             similarity, smoothed_power, span_energies, speed_weights, template_of,
+                                             weighted, without)
 from helpers.pinion import PER_PITCH, POINTS, ZP, ZW, mesh, shaft_pattern, tooth_departure, window
 
 FR = 29.6  # [Hz] the shaft frequency the windows are judged at
@@ -135,10 +137,19 @@ def test_a_tooth_baseline_needs_enough_windows_and_round_trips():
         ToothBaseline.from_dict(dict(baseline.to_dict(), thresholds=[[5, 0.0]]))
 
 
-def span_threshold(spans: np.ndarray, weights: np.ndarray, rng: np.random.Generator | None = None) -> float:
-    """MARGIN over the weighted ``spans``' (rows) largest departure, or with ``rng`` (the mesh band's) over the
-    Gaussian tail of their spectrum where that is larger."""
+def span_threshold(spans: np.ndarray, weights: np.ndarray, residuals: np.ndarray,
+                   rng: np.random.Generator | None = None) -> float:
+    """MARGIN over the weighted ``spans``' (rows, consecutive) largest departure, each without the first singular
+    directions (a quarter of the declared windows', from 120 of them on) of the weighted ``residuals`` (each declared
+    window less the others' average) outside it and a window either side; with ``rng`` (the mesh band's) over the Gaussian tail of
+    their spectrum where that is larger."""
     read = weighted(spans, weights)
+    horizon = residuals.shape[0] - read.shape[0] + 1
+    count = residuals.shape[0] // 4 if residuals.shape[0] >= 120 else 0
+    for first in range(read.shape[0] if count else 0):
+        outside = [i for i in range(residuals.shape[0]) if i < first - 1 or i > first + horizon]
+        top = np.linalg.svd(weighted(residuals[outside], weights), full_matrices=False)[2][:count]
+        read[first] -= top.T @ (top @ read[first])
     worst = float(departures_of(read, ZP).max())
     if rng is None:
         return MARGIN * worst
@@ -159,8 +170,8 @@ def test_a_horizon_s_threshold_is_the_margin_over_its_worst_declared_span_agains
     weights = order_weights(np.array(deviations) - np.mean(deviations, axis=0), ZP)
     assert np.allclose(baseline.order_weights, weights)
     horizon = HORIZONS[0]
-    assert baseline.thresholds == ((horizon, pytest.approx(span_threshold(spans_of(deviations, horizon), weights),
-                                                           rel=1e-9)),)
+    assert baseline.thresholds == ((horizon, pytest.approx(span_threshold(
+        spans_of(deviations, horizon), weights, spans_of(deviations, 1)), rel=1e-9)),)
     assert len(averages) < BAND_WINDOWS and baseline.band_weights == () and baseline.band_thresholds == ()
 
 
@@ -181,10 +192,10 @@ def test_from_band_windows_declared_at_one_speed_the_mesh_band_is_learnt_as_all_
     band = band_weights(healthy, np.mean(deviations, axis=0), ZP)
     assert np.allclose(baseline.band_weights, band)
     assert [h for h, _ in baseline.band_thresholds] == [h for h, _ in baseline.thresholds] == list(HORIZONS[:2])
-    spans = spans_of(deviations, HORIZONS[0])
-    band_threshold = span_threshold(spans, band, np.random.default_rng(0))
+    spans, residuals = spans_of(deviations, HORIZONS[0]), spans_of(deviations, 1)
+    band_threshold = span_threshold(spans, band, residuals, np.random.default_rng(0))
     assert baseline.band_thresholds[0][1] == pytest.approx(band_threshold, rel=1e-9)
-    assert band_threshold > span_threshold(spans, band)  # white noise: the band's tail over its spans' largest
+    assert band_threshold > span_threshold(spans, band, residuals)  # white noise: the band's tail over its largest
 
 
 def test_the_trend_reports_the_horizon_that_stands_highest_over_its_threshold():
@@ -530,7 +541,8 @@ def test_over_a_sweep_a_horizon_s_threshold_judges_each_span_against_the_others_
                          for f in speeds[first:first + horizon]]) @ onto
 
     spans = np.array([(onto[i:i + horizon] - others(i)).mean(axis=0) for i in range(len(averages) - horizon + 1)])
-    assert baseline.thresholds == ((horizon, pytest.approx(span_threshold(spans, weights), rel=1e-9)),)
+    residuals = onto - np.array([speed_weights(f, speeds, slice(i, i + 1)) for i, f in enumerate(speeds)]) @ onto
+    assert baseline.thresholds == ((horizon, pytest.approx(span_threshold(spans, weights, residuals), rel=1e-9)),)
     assert baseline.band_weights == () and baseline.band_thresholds == ()  # not read over a sweep
 
 
@@ -745,3 +757,99 @@ def test_the_monitor_judges_each_window_s_pinion_average_by_the_machine_s_tooth_
             assert event.tooth == expected.add(turns.mean(axis=0), event.report[0].shaft_frequency)
             judged += 1
     assert judged >= 4
+
+
+def test_principal_directions_are_the_first_right_singular_vectors_and_no_more_than_the_rows_span():
+    rng = np.random.default_rng(40)
+    rows = rng.standard_normal((30, POINTS)) * np.linspace(3.0, 0.5, POINTS)
+    directions = principal_directions(rows, 7)
+    assert directions.shape == (7, POINTS)
+    assert np.allclose(directions @ directions.T, np.eye(7), atol=1e-10)
+    singular = np.linalg.svd(rows, full_matrices=False)[2][:7]
+    assert np.allclose(np.abs(np.sum(directions * singular, axis=1)), 1.0, atol=1e-9)  # the same, up to sign
+    assert np.allclose(principal_directions(rows, 7, rows @ rows.T), directions)
+    two = rng.standard_normal((30, 2)) @ rng.standard_normal((2, POINTS))  # rows along two shapes only
+    assert principal_directions(two, 5).shape == (2, POINTS)
+    assert principal_directions(np.zeros((10, POINTS)), 3).shape == (0, POINTS)
+    assert principal_directions(rows, 0).shape == (0, POINTS)
+    kept = without(rows, directions)
+    assert np.allclose(kept @ directions.T, 0.0, atol=1e-9)
+    assert np.allclose(rows - kept, (rows @ directions.T) @ directions)
+    assert np.array_equal(without(rows, np.zeros((0, POINTS))), rows)
+
+
+def nuisance_averages(count: int, pinion: np.ndarray, shapes: np.ndarray, seed: int) -> list[np.ndarray]:
+    """``count`` windows' averages of ``pinion``, each moved along the whole-turn ``shapes`` (rows) by its own
+    random amounts, with a little white noise: what a healthy machine's windows do (the wheel's pattern left in an
+    average, the load's mean)."""
+    rng = np.random.default_rng(seed)
+    return [pinion + rng.standard_normal(shapes.shape[0]) @ shapes + 0.02 * rng.standard_normal(POINTS)
+            for _ in range(count)]
+
+
+def test_a_crack_hidden_by_a_healthy_machine_s_own_few_shapes_departs_once_they_are_taken_out(monkeypatch):
+    pinion = mesh(POINTS) + 0.3 * shaft_pattern(POINTS, 41)
+    angle = 2 * np.pi * np.arange(POINTS) / POINTS
+    rng = np.random.default_rng(42)  # four shapes, each a few orders over the whole turn
+    shapes = np.array([0.15 * sum(np.cos(order * angle + rng.uniform(0, 2 * np.pi)) for order in
+                                  rng.integers(2, 200, 6)) for _ in range(4)])
+    declared = nuisance_averages(3 * HORIZONS[-1], pinion, shapes, seed=43)
+    cracked = pinion + 0.08 * tooth_departure(POINTS, ZP, 7, 2.3, 0.8)
+    baseline = learn_tooth_baseline(declared, ZP)
+    assert len(baseline.order_directions) == len(baseline.band_directions) == len(declared) // DIRECTIONS_PER
+    monkeypatch.setattr(tooth_trend, "DIRECTIONS_PER", len(declared) + 1)
+    bare = learn_tooth_baseline(declared, ZP)
+    assert bare.order_directions == bare.band_directions == ()
+    for learnt, finds in ((baseline, True), (bare, False)):
+        healthy, trend = ToothTrend(learnt, ZP), ToothTrend(learnt, ZP)
+        assert not any(healthy.add(a, FR).departs for a in nuisance_averages(60, pinion, shapes, seed=44))
+        found = [trend.add(a, FR) for a in nuisance_averages(HORIZONS[1], cracked, shapes, seed=45)]
+        assert found[-1].departs is finds
+
+
+def test_a_span_s_threshold_is_learnt_without_the_directions_of_the_windows_outside_it_and_beside_it():
+    # two windows beside the first span hold a shape of their own: taken into the directions the span is judged
+    # without, they would take out part of the span's own departure too
+    pinion = mesh(POINTS) + 0.3 * shaft_pattern(POINTS, 46)
+    averages = healthy_averages(DIRECTIONS_WINDOWS, 0.4, pinion, 0.2 * shaft_pattern(PER_PITCH * ZW, 47), seed=48)
+    for i in (0, HORIZONS[0]):
+        averages[i] = averages[i] + 0.6 * tooth_departure(POINTS, ZP, 3, 2.7, 1.0)
+    baseline = learn_tooth_baseline(averages, ZP)
+    assert len(baseline.order_directions) == len(baseline.band_directions) == DIRECTIONS_WINDOWS // DIRECTIONS_PER
+    template = template_of(averages)
+    deviations = [aligned(a, template) for a in averages]
+    weights = order_weights(np.array(deviations) - np.mean(deviations, axis=0), ZP)
+    assert ADJACENT == 1
+    assert baseline.thresholds[0][1] == pytest.approx(span_threshold(
+        spans_of(deviations, HORIZONS[0]), weights, spans_of(deviations, 1)), rel=1e-9)
+
+
+def test_fewer_declared_windows_than_every_horizon_s_take_no_healthy_directions_out():
+    pinion = mesh(POINTS) + 0.3 * shaft_pattern(POINTS, 50)
+    averages = healthy_averages(DIRECTIONS_WINDOWS, 0.4, pinion, 0.2 * shaft_pattern(PER_PITCH * ZW, 51), seed=52)
+    short = learn_tooth_baseline(averages[:-1], ZP)
+    assert short.order_directions == short.band_directions == () and len(short.band_weights) > 0
+    assert len(learn_tooth_baseline(averages, ZP).order_directions) == DIRECTIONS_WINDOWS // DIRECTIONS_PER
+
+
+def test_a_tooth_baseline_s_directions_round_trip_and_damaged_ones_are_refused():
+    template = tuple(np.cos(np.arange(8.0)))
+    rows = tuple(map(tuple, np.linalg.qr(np.random.default_rng(49).standard_normal((8, 2)))[0].T))
+    baseline = ToothBaseline(template, ((5, 2.5),), 15, order_weights=(1.0,) * 5, band_weights=(0.5,) * 5,
+                             band_thresholds=((5, 3.0),), order_directions=rows, band_directions=rows[:1])
+    assert ToothBaseline.from_dict(baseline.to_dict()) == baseline
+    bare = baseline.to_dict()
+    del bare["order_directions"], bare["band_directions"]
+    assert ToothBaseline.from_dict(bare).order_directions == ()  # saved before the directions: none taken out
+    message = ("the baseline's order directions are not orthonormal finite turns of its average's length, fewer "
+               "than its declared windows")
+    for damaged in (dict(order_directions=[list(rows[0])[:-1]]), dict(order_directions=[[2 * v for v in rows[0]]]),
+                    dict(order_directions=[list(rows[0]), list(rows[0])]),
+                    dict(order_directions=[[float("nan")] * 8]), dict(order_directions=[list(rows[0])], windows=1)):
+        with pytest.raises(ValueError) as refused:
+            ToothBaseline.from_dict(dict(baseline.to_dict(), **damaged))
+        assert str(refused.value) == message
+    with pytest.raises(ValueError, match="band directions are not orthonormal"):
+        ToothBaseline.from_dict(dict(baseline.to_dict(), band_directions=[[1.0] * 8]))
+    with pytest.raises(ValueError, match="band directions but no mesh band"):
+        ToothBaseline.from_dict(dict(baseline.to_dict(), band_weights=[], band_thresholds=[]))

@@ -29,6 +29,13 @@ the rates are in docs/machine_evaluation.md):
   spread in orders 30-60 (the 2nd and 3rd mesh harmonics), 0.1-0.8 of it in one window, and at about 0.03 (the
   estimate's own noise) elsewhere; a ±10 % random load raises the spread there fourfold, and whitened over all
   orders the crack no longer stands out. A tooth departs where either reading exceeds its own threshold.
+- In each reading, the directions along which the declared windows' deviations vary most are taken out
+  (``principal_directions``, one per ``DIRECTIONS_PER`` declared windows, from ``DIRECTIONS_WINDOWS`` on): the
+  residual of principal components, the squared prediction error of J. E. Jackson and G. S. Mudholkar
+  (Technometrics 21(3), 1979). A healthy machine's windows do not differ from its average as stationary noise
+  does: they move along shapes that span the whole turn, while a tooth's departure stands on one or two pitches.
+  Weighted, the largest of paper_realistic's healthy directions hold 30-740 times the median one's variance, where
+  Gaussian deviations of the same spectrum give 4-37.
 """
 from __future__ import annotations
 
@@ -51,6 +58,15 @@ HORIZONS = (5, 10, 20, 40)
 OTHERS_PER_JUDGED = 2  # declared windows outside a judged span, per window in it, to learn a horizon's threshold
 SPAN = 2  # adjacent pitches a departure is summed over: a tooth is in mesh for about 1.6 pitches
 MARGIN = 1.3  # the threshold over the largest departure of the declared windows, each against the others
+# The healthy directions taken out of a reading: one per DIRECTIONS_PER declared windows (30 of the 120 a declared
+# period lasts by default), from DIRECTIONS_WINDOWS on (below). On the tooth calibration's machines (paper_realistic
+# seeds 11-14 at 50, 55 and 60 Hz) 20, 30 and 40 of 120 alike raised stage 1's detection from 58-98 % of windows to
+# 85-100 %, and lowered the largest healthy departure after learning from 1.37 of its threshold to 0.85, 0.82 and
+# 1.00 (docs/model_parameters.md).
+DIRECTIONS_PER = 4
+# Declared windows either side of a judged span that share samples with it (1 s windows half overlapping): left
+# out of the directions it is judged without, as the span itself is
+ADJACENT = 1
 # In the mesh band, over the departure that 1 in 1000 Gaussian deviations of their spectrum exceed where that is
 # larger, from NULL_DRAWS of them (``gaussian_departure``)
 NULL_QUANTILE = 0.999
@@ -113,6 +129,26 @@ def band_weights(deviations: np.ndarray, template: np.ndarray, pinion_teeth: int
     kept = np.mean(np.abs(np.fft.rfft(deviations, axis=-1)) ** 2, axis=0) / deviations.shape[0]
     expected = smoothed_power(np.maximum(np.abs(np.fft.rfft(template)) ** 2 - kept, 0.0), pinion_teeth)
     return unit_rms(np.divide(np.sqrt(expected), spread, out=np.zeros_like(spread), where=spread > 0))
+
+
+def principal_directions(deviations: np.ndarray, count: int, gram: np.ndarray | None = None) -> np.ndarray:
+    """The ``count`` orthonormal directions (rows, one turn each) along which ``deviations`` (rows) vary most:
+    their first right singular vectors, found from the rows' Gram matrix (``gram``, ``deviations @ deviations.T``
+    where given): there are fewer windows than points a turn. Fewer where the rows span fewer (a silent
+    machine: none)."""
+    if count < 1:
+        return np.zeros((0, deviations.shape[-1]))
+    values, vectors = np.linalg.eigh(deviations @ deviations.T if gram is None else gram)
+    largest = np.argsort(values)[::-1][:count]
+    top = float(values[largest[0]])
+    kept = largest[values[largest] > 1e-12 * top] if top > 0 else largest[:0]  # below: the eigensolver's rounding
+    directions = vectors[:, kept].T @ deviations
+    return directions / np.sqrt(values[kept])[:, np.newaxis]
+
+
+def without(deviations: np.ndarray, directions: np.ndarray) -> np.ndarray:
+    """``deviations`` (one turn along the last axis) less their parts along the orthonormal ``directions``."""
+    return deviations - (deviations @ directions.T) @ directions
 
 
 def weighted(deviation: np.ndarray, weights: np.ndarray | None) -> np.ndarray:
@@ -272,12 +308,18 @@ class ToothBaseline:
     order_weights: tuple[float, ...] = ()  # one per rfft bin of a turn
     band_weights: tuple[float, ...] = ()  # one per rfft bin of a turn
     band_thresholds: tuple[tuple[int, float], ...] = ()  # as ``thresholds``, read in the mesh band
+    # the healthy directions taken out of each reading (``principal_directions``, of the weighted deviations):
+    # orthonormal, one turn each
+    order_directions: tuple[tuple[float, ...], ...] = ()
+    band_directions: tuple[tuple[float, ...], ...] = ()
 
     def to_dict(self) -> dict:
         return {"template": list(self.template), "thresholds": [list(t) for t in self.thresholds],
                 "windows": self.windows, "declared_averages": [list(a) for a in self.declared_averages],
                 "declared_speeds": list(self.declared_speeds), "order_weights": list(self.order_weights),
-                "band_weights": list(self.band_weights), "band_thresholds": [list(t) for t in self.band_thresholds]}
+                "band_weights": list(self.band_weights), "band_thresholds": [list(t) for t in self.band_thresholds],
+                "order_directions": [list(d) for d in self.order_directions],
+                "band_directions": [list(d) for d in self.band_directions]}
 
     @classmethod
     def from_dict(cls, data: dict, points: int | None = None) -> "ToothBaseline":
@@ -295,6 +337,8 @@ class ToothBaseline:
             weights = tuple(float(v) for v in data.get("order_weights", ()))
             band = tuple(float(v) for v in data.get("band_weights", ()))
             band_thresholds = tuple((int(h), float(t)) for h, t in data.get("band_thresholds", ()))
+            directions = {name: tuple(tuple(float(v) for v in d) for d in data.get(name, ()))
+                          for name in ("order_directions", "band_directions")}
         except (KeyError, TypeError, ValueError) as error:
             raise ValueError(f"the baseline's tooth average is incomplete or malformed ({type(error).__name__}: "
                              f"{error})") from None
@@ -316,10 +360,19 @@ class ToothBaseline:
                 all(t > 0 for _, t in band_thresholds)):
             raise ValueError(f"the baseline's mesh band is not {len(template) // 2 + 1} finite non-negative weights, "
                              "not all zero, with a positive threshold for each of its horizons")
+        for name, rows in directions.items():
+            if rows and not (len(rows) < windows and all(len(d) == len(template) for d in rows) and
+                             np.all(np.isfinite(rows)) and
+                             np.allclose(np.array(rows) @ np.array(rows).T, np.eye(len(rows)), atol=1e-6)):
+                raise ValueError(f"the baseline's {name.replace('_', ' ')} are not orthonormal finite turns of its "
+                                 "average's length, fewer than its declared windows")
+        if directions["band_directions"] and not band:
+            raise ValueError("the baseline has band directions but no mesh band")
         if points is not None and len(template) != points:
             raise ValueError(f"the baseline's tooth average has {len(template)} points a turn, this detector takes "
                              f"{points}: learn it again")
-        return cls(template, thresholds, windows, averages, speeds, weights, band, band_thresholds)
+        return cls(template, thresholds, windows, averages, speeds, weights, band, band_thresholds,
+                   directions["order_directions"], directions["band_directions"])
 
 
 def windows_to_learn(horizon: int) -> int:
@@ -337,6 +390,13 @@ DECLARED_WINDOWS = windows_to_learn(HORIZONS[-1])
 # shortest horizon alone do not show it (over the machines of docs/machine_evaluation.md, healthy windows after 15
 # declared ones alarmed in the band in 8.2 %, in all orders in 2.1 %; after 30, 0.5 % and 1.0 %)
 BAND_WINDOWS = windows_to_learn(HORIZONS[1])
+
+
+# The declared windows the healthy directions are taken out from: every horizon's (from 30 or 60 declared windows,
+# a quarter of them taken out, the machines of docs/machine_evaluation.md and the tooth calibration's alarmed in
+# 2.4 and 1.6 % of their later healthy windows against 1.4 and 1.3 % without, and one stage-2 fault's trend fell
+# to 17-19 % of its windows)
+DIRECTIONS_WINDOWS = DECLARED_WINDOWS
 
 
 def learnable(declared: int) -> tuple[int, ...]:
@@ -384,7 +444,11 @@ def learn_tooth_baseline(averages: list[np.ndarray], pinion_teeth: int,
     over the declared spans covers the tail of their departure (no false alarm in all orders on any machine of
     docs/machine_evaluation.md or docs/outside_evaluation.md), in the band a few. Not at speeds that differ: there
     the band holds the harmonics whose change with speed the regression follows least well (on paper_realistic's
-    60-50-60 Hz sweep the band alarmed in 10 % of one machine's later healthy windows, all orders in none)."""
+    60-50-60 Hz sweep the band alarmed in 10 % of one machine's later healthy windows, all orders in none).
+    From DIRECTIONS_WINDOWS declared windows on, each reading takes out the healthy directions of its weighted
+    leave-one-out deviations (``principal_directions``, count // DIRECTIONS_PER of them); a span is judged without
+    the directions of the windows outside it and ADJACENT either side, so that its threshold is learnt as a later
+    window is judged."""
     horizons = learnable(len(averages))
     if not horizons:
         raise ValueError(f"the tooth average needs at least {windows_to_learn(HORIZONS[0])} declared "
@@ -416,27 +480,41 @@ def learn_tooth_baseline(averages: list[np.ndarray], pinion_teeth: int,
     weights = order_weights(healthy, pinion_teeth)
     band = None if varied or count < BAND_WINDOWS else band_weights(healthy, fitted, pinion_teeth)
     readings = np.array([weights] if band is None else [weights, band])  # all orders, the mesh band
+    # each window against the others' average at its speed, as a later healthy window is judged, in each reading
+    residuals = onto_template - np.array([others(slice(i, i + 1))[0] for i in range(count)])
+    read_residuals = [weighted(residuals, reading) for reading in readings]
+    grams = [r @ r.T for r in read_residuals]
+    directions_count = count // DIRECTIONS_PER if count >= DIRECTIONS_WINDOWS else 0
+    directions = [principal_directions(r, directions_count, gram) for r, gram in zip(read_residuals, grams)]
     limits = np.zeros((len(horizons), readings.shape[0]))
     rng = np.random.default_rng(0)  # the same baseline from the same windows
     for row, horizon in enumerate(horizons):
+        firsts = range(count - horizon + 1)
         spans = np.array([(onto_template[judged] - others(judged)).mean(axis=0) for judged in
-                          (slice(first, first + horizon) for first in range(count - horizon + 1))])
+                          (slice(first, first + horizon) for first in firsts)])
+        outside = [np.r_[0:max(first - ADJACENT, 0), min(first + horizon + ADJACENT, count):count]
+                   for first in firsts]
         for column, reading in enumerate(readings):
-            read = weighted(spans, reading)
+            # each span without the directions of the windows outside it, as a later window is without all's
+            read = np.array([without(span, principal_directions(read_residuals[column][kept], directions_count,
+                                                                grams[column][np.ix_(kept, kept)]))
+                             for span, kept in zip(weighted(spans, reading), outside)])
             worst = float(departures_of(read, pinion_teeth).max())
             if column:  # the mesh band: a few degrees of freedom a span, a tail the spans do not show
                 power = np.mean(np.abs(np.fft.rfft(read, axis=-1)) ** 2, axis=0)
                 worst = max(worst, gaussian_departure(power, read.shape[-1], pinion_teeth, rng))
             limits[row, column] = MARGIN * worst
     thresholds = tuple((h, float(t)) for h, t in zip(horizons, limits[:, 0]))
+    rows = [tuple(tuple(map(float, d)) for d in reading) for reading in directions]
     band_part = {} if band is None else {"band_weights": tuple(map(float, band)), "band_thresholds": tuple(
-        (h, float(t)) for h, t in zip(horizons, limits[:, 1]))}
+        (h, float(t)) for h, t in zip(horizons, limits[:, 1])), "band_directions": rows[1]}
     kept = tuple(map(float, weights))
     if varied:
         return ToothBaseline(tuple(map(float, template)), thresholds, count,
-                             tuple(tuple(map(float, a)) for a in onto_template), tuple(map(float, speeds)), kept)
+                             tuple(tuple(map(float, a)) for a in onto_template), tuple(map(float, speeds)), kept,
+                             order_directions=rows[0])
     return ToothBaseline(tuple(map(float, np.linalg.solve(gram, moments)[0])), thresholds, count,
-                         order_weights=kept, **band_part)
+                         order_weights=kept, order_directions=rows[0], **band_part)
 
 
 @dataclass(frozen=True)
@@ -468,11 +546,13 @@ class ToothTrend:
         self._template = np.array(baseline.template)
         self._averages = np.array(baseline.declared_averages)
         self._speeds = np.array(baseline.declared_speeds)
-        # each reading's weights (None: every order alike) and thresholds
+        # each reading's weights (None: every order alike), healthy directions and thresholds
+        points = len(baseline.template)
         self._readings = [(ALL_ORDERS, np.array(baseline.order_weights) if baseline.order_weights else None,
-                           baseline.thresholds)]
+                           np.array(baseline.order_directions).reshape(-1, points), baseline.thresholds)]
         if baseline.band_weights:
-            self._readings.append((MESH_BAND, np.array(baseline.band_weights), baseline.band_thresholds))
+            self._readings.append((MESH_BAND, np.array(baseline.band_weights),
+                                   np.array(baseline.band_directions).reshape(-1, points), baseline.band_thresholds))
         self._deviations: deque = deque(maxlen=max(h for h, _ in baseline.thresholds))
         self._window_speeds: deque = deque(maxlen=self._deviations.maxlen)  # [Hz] each deviation's window's
 
@@ -507,8 +587,8 @@ class ToothTrend:
             near = at_speed[-horizon:]
             shapes.append((mean if near.all() else recent[-horizon:][near].mean(axis=0), int(near.sum())))
         found = []
-        for weighting, weights, thresholds in self._readings:
-            departures = departures_of(weighted(means, weights), self.pinion_teeth)
+        for weighting, weights, directions, thresholds in self._readings:
+            departures = departures_of(without(weighted(means, weights), directions), self.pinion_teeth)
             for i, horizon, d, (shape, near) in zip(read, horizons, departures, shapes):
                 found.append(Departure(float(d), thresholds[i][1], horizon, min(horizon, recent.shape[0]), shape,
                                        near, weighting))
