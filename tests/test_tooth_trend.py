@@ -141,8 +141,8 @@ def span_threshold(spans: np.ndarray, weights: np.ndarray, residuals: np.ndarray
                    rng: np.random.Generator | None = None) -> float:
     """MARGIN over the weighted ``spans``' (rows, consecutive) largest departure, each without the first singular
     directions (a quarter of the declared windows', from 120 of them on) of the weighted ``residuals`` (each declared
-    window less the others' average) outside it and a window either side; with ``rng`` (the mesh band's) over the Gaussian tail of
-    their spectrum where that is larger."""
+    window less the others' average) outside it and a window either side; with ``rng`` (the mesh band's) over the
+    Gaussian tail of their spectrum where that is larger."""
     read = weighted(spans, weights)
     horizon = residuals.shape[0] - read.shape[0] + 1
     count = residuals.shape[0] // 4 if residuals.shape[0] >= 120 else 0
