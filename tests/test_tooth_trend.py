@@ -20,7 +20,7 @@ from fault_detector_node.tooth_trend import (ADJACENT, ALL_ORDERS, BAND_WINDOWS,
                                              healthy_spread, learn_tooth_baseline, learnable, order_weights,
                                              pinion_average, pinion_turns, principal_directions, signature,
                                              similarity, smoothed_power, span_energies, speed_weights, template_of,
-                                             weighted, without)
+                                             unexplained, weighted, without)
 from helpers.pinion import PER_PITCH, POINTS, ZP, ZW, mesh, shaft_pattern, tooth_departure, window
 
 FR = 29.6  # [Hz] the shaft frequency the windows are judged at
@@ -116,7 +116,7 @@ def test_a_crack_under_the_short_horizon_s_healthy_spread_departs_over_the_long_
     healthy = ToothTrend(baseline, ZP)
     assert not any(healthy.add(a, FR).departs for a in healthy_averages(2 * long, 0.6, pinion, wheel, seed=6))
     cracked = pinion.copy()
-    cracked[7 * PER_PITCH:8 * PER_PITCH] *= 0.95
+    cracked[7 * PER_PITCH:8 * PER_PITCH] *= 0.94
     trend = ToothTrend(baseline, ZP)
     found = [trend.add(a, FR) for a in healthy_averages(long, 0.6, cracked, wheel, seed=7)]
     assert not any(f.departs for f in found[:short])  # too weak for a few windows
@@ -140,9 +140,10 @@ def test_a_tooth_baseline_needs_enough_windows_and_round_trips():
 def span_threshold(spans: np.ndarray, weights: np.ndarray, residuals: np.ndarray,
                    rng: np.random.Generator | None = None) -> float:
     """MARGIN over the weighted ``spans``' (rows, consecutive) largest departure, each without the first singular
-    directions (a quarter of the declared windows', from 120 of them on) of the weighted ``residuals`` (each declared
-    window less the others' average) outside it and a window either side; with ``rng`` (the mesh band's) over the
-    Gaussian tail of their spectrum where that is larger."""
+    directions (a quarter of the declared windows', from 120 of them on, and then 1.7 over it; the caller knows the
+    windows move along them) of the weighted ``residuals`` (each declared window less the others' average) outside
+    it and a window either side; with ``rng`` (the mesh band's) over the Gaussian tail of their spectrum where that
+    is larger."""
     read = weighted(spans, weights)
     horizon = residuals.shape[0] - read.shape[0] + 1
     count = residuals.shape[0] // 4 if residuals.shape[0] >= 120 else 0
@@ -151,10 +152,11 @@ def span_threshold(spans: np.ndarray, weights: np.ndarray, residuals: np.ndarray
         top = np.linalg.svd(weighted(residuals[outside], weights), full_matrices=False)[2][:count]
         read[first] -= top.T @ (top @ read[first])
     worst = float(departures_of(read, ZP).max())
+    margin = 1.7 if count else MARGIN
     if rng is None:
-        return MARGIN * worst
+        return margin * worst
     power = np.mean(np.abs(np.fft.rfft(read, axis=-1)) ** 2, axis=0)
-    return MARGIN * max(worst, gaussian_departure(power, POINTS, ZP, rng))
+    return margin * max(worst, gaussian_departure(power, POINTS, ZP, rng))
 
 
 @pytest.mark.parametrize("odd", [None, 0, -1])
@@ -796,7 +798,9 @@ def test_a_crack_hidden_by_a_healthy_machine_s_own_few_shapes_departs_once_they_
     declared = nuisance_averages(3 * HORIZONS[-1], pinion, shapes, seed=43)
     cracked = pinion + 0.08 * tooth_departure(POINTS, ZP, 7, 2.3, 0.8)
     baseline = learn_tooth_baseline(declared, ZP)
-    assert len(baseline.order_directions) == len(baseline.band_directions) == len(declared) // DIRECTIONS_PER
+    # whitened over all orders these shapes are the spread itself, and what is left differs as stationary noise
+    # does; in the mesh band they stand out of it
+    assert (len(baseline.order_directions), len(baseline.band_directions)) == (0, len(declared) // DIRECTIONS_PER)
     monkeypatch.setattr(tooth_trend, "DIRECTIONS_PER", len(declared) + 1)
     bare = learn_tooth_baseline(declared, ZP)
     assert bare.order_directions == bare.band_directions == ()
@@ -807,11 +811,20 @@ def test_a_crack_hidden_by_a_healthy_machine_s_own_few_shapes_departs_once_they_
         assert found[-1].departs is finds
 
 
+def moving_shapes(seed: int) -> np.ndarray:
+    """Eight whole-turn shapes of 40 orders each between 2 and 400, for ``nuisance_averages``: shapes that stand
+    out of the spread in all orders and in the mesh band alike."""
+    rng = np.random.default_rng(seed)
+    angle = 2 * np.pi * np.arange(POINTS) / POINTS
+    return np.array([0.05 * sum(np.cos(order * angle + rng.uniform(0, 2 * np.pi)) for order in
+                                rng.integers(2, 400, 40)) for _ in range(8)])
+
+
 def test_a_span_s_threshold_is_learnt_without_the_directions_of_the_windows_outside_it_and_beside_it():
     # two windows beside the first span hold a shape of their own: taken into the directions the span is judged
     # without, they would take out part of the span's own departure too
     pinion = mesh(POINTS) + 0.3 * shaft_pattern(POINTS, 46)
-    averages = healthy_averages(DIRECTIONS_WINDOWS, 0.4, pinion, 0.2 * shaft_pattern(PER_PITCH * ZW, 47), seed=48)
+    averages = nuisance_averages(DIRECTIONS_WINDOWS, pinion, moving_shapes(47), seed=48)
     for i in (0, HORIZONS[0]):
         averages[i] = averages[i] + 0.6 * tooth_departure(POINTS, ZP, 3, 2.7, 1.0)
     baseline = learn_tooth_baseline(averages, ZP)
@@ -824,12 +837,15 @@ def test_a_span_s_threshold_is_learnt_without_the_directions_of_the_windows_outs
         spans_of(deviations, HORIZONS[0]), weights, spans_of(deviations, 1)), rel=1e-9)
 
 
-def test_fewer_declared_windows_than_every_horizon_s_take_no_healthy_directions_out():
+def test_fewer_declared_windows_than_every_horizon_s_or_a_sweep_take_no_healthy_directions_out():
     pinion = mesh(POINTS) + 0.3 * shaft_pattern(POINTS, 50)
-    averages = healthy_averages(DIRECTIONS_WINDOWS, 0.4, pinion, 0.2 * shaft_pattern(PER_PITCH * ZW, 51), seed=52)
+    averages = nuisance_averages(DIRECTIONS_WINDOWS, pinion, moving_shapes(51), seed=52)
     short = learn_tooth_baseline(averages[:-1], ZP)
     assert short.order_directions == short.band_directions == () and len(short.band_weights) > 0
     assert len(learn_tooth_baseline(averages, ZP).order_directions) == DIRECTIONS_WINDOWS // DIRECTIONS_PER
+    speeds = FR * (1 + 0.09 * np.sin(np.arange(DIRECTIONS_WINDOWS) / 4))
+    swept = learn_tooth_baseline(swept_averages(speeds, 0.3, seed=53), ZP, list(speeds))
+    assert len(swept.declared_averages) == DIRECTIONS_WINDOWS and swept.order_directions == ()
 
 
 def test_a_tooth_baseline_s_directions_round_trip_and_damaged_ones_are_refused():
@@ -853,3 +869,24 @@ def test_a_tooth_baseline_s_directions_round_trip_and_damaged_ones_are_refused()
         ToothBaseline.from_dict(dict(baseline.to_dict(), band_directions=[[1.0] * 8]))
     with pytest.raises(ValueError, match="band directions but no mesh band"):
         ToothBaseline.from_dict(dict(baseline.to_dict(), band_weights=[], band_thresholds=[]))
+
+
+def test_the_variance_left_outside_the_first_directions_is_over_that_of_stationary_noise_of_the_same_spectrum():
+    rng = np.random.default_rng(54)
+    noise = band_noise(rng, 120, slice(100, 300), 5.0)  # stationary, coloured
+    assert unexplained(noise - noise.mean(axis=0), 30) == pytest.approx(1.0, abs=0.1)
+    shapes = rng.standard_normal((4, POINTS))
+    moving = rng.standard_normal((120, 4)) @ shapes + 0.1 * noise
+    assert unexplained(moving - moving.mean(axis=0), 30) < 0.05
+    assert unexplained(moving - moving.mean(axis=0), 2) > unexplained(moving - moving.mean(axis=0), 4)
+    assert unexplained(np.zeros((120, POINTS)), 30) == 1.0
+
+
+def test_a_machine_whose_healthy_windows_differ_as_stationary_noise_does_takes_no_directions_out(monkeypatch):
+    # the outside pair's case: no shape to take out, only noise's degrees of freedom, at a larger margin
+    pinion = mesh(POINTS) + 0.3 * shaft_pattern(POINTS, 55)
+    declared = list(pinion + band_noise(np.random.default_rng(56), DIRECTIONS_WINDOWS, slice(0), 1.0))
+    baseline = learn_tooth_baseline(declared, ZP)
+    assert baseline.order_directions == baseline.band_directions == () and len(baseline.band_weights) > 0
+    monkeypatch.setattr(tooth_trend, "DIRECTIONS_WINDOWS", DIRECTIONS_WINDOWS + 1)
+    assert learn_tooth_baseline(declared, ZP) == baseline  # as learnt without directions

@@ -30,10 +30,11 @@ the rates are in docs/machine_evaluation.md):
   estimate's own noise) elsewhere; a ±10 % random load raises the spread there fourfold, and whitened over all
   orders the crack no longer stands out. A tooth departs where either reading exceeds its own threshold.
 - In each reading, the directions along which the declared windows' deviations vary most are taken out
-  (``principal_directions``, one per ``DIRECTIONS_PER`` declared windows, from ``DIRECTIONS_WINDOWS`` on): the
-  residual of principal components, the squared prediction error of J. E. Jackson and G. S. Mudholkar
-  (Technometrics 21(3), 1979). A healthy machine's windows do not differ from its average as stationary noise
-  does: they move along shapes that span the whole turn, while a tooth's departure stands on one or two pitches.
+  (``principal_directions``, one per ``DIRECTIONS_PER`` declared windows, at one declared speed and from
+  ``DIRECTIONS_WINDOWS`` on): the residual of principal components, the squared prediction error of J. E. Jackson
+  and G. S. Mudholkar (Technometrics 21(3), 1979). A healthy machine's windows do not differ from its average as
+  stationary noise does: they move along shapes that span the whole turn, while a tooth's departure stands on one
+  or two pitches.
   Weighted, the largest of paper_realistic's healthy directions hold 30-740 times the median one's variance, where
   Gaussian deviations of the same spectrum give 4-37.
 """
@@ -64,6 +65,17 @@ MARGIN = 1.3  # the threshold over the largest departure of the declared windows
 # 85-100 %, and lowered the largest healthy departure after learning from 1.37 of its threshold to 0.85, 0.82 and
 # 1.00 (docs/model_parameters.md).
 DIRECTIONS_PER = 4
+# The margin where the healthy directions are taken out: each span is judged without the directions of a
+# different set of windows, and its departure's tail is longer. On the tooth calibration's machines under the
+# evaluation's random load (seeds 11-14, sweeps/margin_load_healthy.yaml) MARGIN left 9 of 316 later healthy
+# windows over it (one machine 11 %), 1.6 one, 1.65 and over none; at their steady supplies none from 1.3 on.
+DIRECTIONS_MARGIN = 1.7
+# The directions are taken out of a reading only where the declared windows move along them: where they leave
+# less than STRUCTURED of the variance outside them that Gaussian deviations of the same spectrum leave outside
+# theirs (``unexplained``). They left 0.13-0.33 on every machine of docs/machine_evaluation.md and the tooth
+# calibration's, 0.88-0.98 on the outside pair (docs/outside_evaluation.md), whose healthy spread is white; there,
+# taken out with DIRECTIONS_MARGIN, its 1.3 % stiffness loss at 20 dB was found in 53 % of the windows, not 78 %.
+STRUCTURED = 0.5
 # Declared windows either side of a judged span that share samples with it (1 s windows half overlapping): left
 # out of the directions it is judged without, as the span itself is
 ADJACENT = 1
@@ -395,7 +407,8 @@ BAND_WINDOWS = windows_to_learn(HORIZONS[1])
 # The declared windows the healthy directions are taken out from: every horizon's (from 30 or 60 declared windows,
 # a quarter of them taken out, the machines of docs/machine_evaluation.md and the tooth calibration's alarmed in
 # 2.4 and 1.6 % of their later healthy windows against 1.4 and 1.3 % without, and one stage-2 fault's trend fell
-# to 17-19 % of its windows)
+# to 17-19 % of its windows). Not over a sweep: there they found stage 1 no better and stages 2-4 less often
+# (docs/model_parameters.md)
 DIRECTIONS_WINDOWS = DECLARED_WINDOWS
 
 
@@ -420,14 +433,38 @@ def speed_weights(at: float, speeds: np.ndarray, excluded: slice | None = None) 
     return kernel * (s2 - s1 * distance) / determinant
 
 
+def gaussian_deviations(power: np.ndarray, points: int, count: int, rng: np.random.Generator) -> np.ndarray:
+    """``count`` Gaussian deviations (rows) of ``points`` a turn whose mean power at each order (rfft bin) is
+    ``power``: stationary noise of that spectrum."""
+    spectra = np.sqrt(0.5 * power) * (rng.standard_normal((count, power.shape[0])) +
+                                      1j * rng.standard_normal((count, power.shape[0])))
+    return np.fft.irfft(spectra, points, axis=-1)
+
+
 def gaussian_departure(power: np.ndarray, points: int, pinion_teeth: int, rng: np.random.Generator) -> float:
     """The NULL_QUANTILE of the departure of Gaussian deviations of ``points`` a turn whose mean power at each order
     (rfft bin) is ``power``, from NULL_DRAWS of them. The declared spans' own largest departure, over a few
     hundred spans that overlap, understates the tail of a reading held in a few orders (the mesh band: a few
     degrees of freedom a span); Gaussian deviations of their spectrum show that tail."""
-    spectra = np.sqrt(0.5 * power) * (rng.standard_normal((NULL_DRAWS, power.shape[0])) +
-                                      1j * rng.standard_normal((NULL_DRAWS, power.shape[0])))
-    return float(np.quantile(departures_of(np.fft.irfft(spectra, points, axis=-1), pinion_teeth), NULL_QUANTILE))
+    draws = gaussian_deviations(power, points, NULL_DRAWS, rng)
+    return float(np.quantile(departures_of(draws, pinion_teeth), NULL_QUANTILE))
+
+
+def unexplained(deviations: np.ndarray, count: int) -> float:
+    """The share of the variance of ``deviations`` (rows, centred) outside their first ``count`` principal
+    directions, over that share for as many Gaussian deviations of their mean spectrum (``gaussian_deviations``,
+    centred, a fixed seed): about 1 for stationary noise, less the more the rows move along a few shapes; 1 for a
+    silent machine."""
+    power = np.mean(np.abs(np.fft.rfft(deviations, axis=-1)) ** 2, axis=0)
+    draws = gaussian_deviations(power, deviations.shape[-1], deviations.shape[0], np.random.default_rng(0))
+
+    def outside(rows: np.ndarray) -> float:
+        values = np.sort(np.linalg.eigvalsh(rows @ rows.T))[::-1]
+        total = float(values.sum())
+        return float(values[count:].sum()) / total if total > 0 else 1.0
+
+    noise = outside(draws - draws.mean(axis=0))
+    return outside(deviations) / noise if noise > 0 else 1.0
 
 
 def learn_tooth_baseline(averages: list[np.ndarray], pinion_teeth: int,
@@ -445,10 +482,11 @@ def learn_tooth_baseline(averages: list[np.ndarray], pinion_teeth: int,
     docs/machine_evaluation.md or docs/outside_evaluation.md), in the band a few. Not at speeds that differ: there
     the band holds the harmonics whose change with speed the regression follows least well (on paper_realistic's
     60-50-60 Hz sweep the band alarmed in 10 % of one machine's later healthy windows, all orders in none).
-    From DIRECTIONS_WINDOWS declared windows on, each reading takes out the healthy directions of its weighted
-    leave-one-out deviations (``principal_directions``, count // DIRECTIONS_PER of them); a span is judged without
-    the directions of the windows outside it and ADJACENT either side, so that its threshold is learnt as a later
-    window is judged."""
+    At one speed and from DIRECTIONS_WINDOWS declared windows on, each reading takes out the healthy directions of
+    its weighted leave-one-out deviations (``principal_directions``, count // DIRECTIONS_PER of them) where the
+    windows move along them (``unexplained`` under STRUCTURED); a span is judged without the directions of the
+    windows outside it and ADJACENT either side, so that its threshold is learnt as a later window is judged, and
+    the margin is DIRECTIONS_MARGIN."""
     horizons = learnable(len(averages))
     if not horizons:
         raise ValueError(f"the tooth average needs at least {windows_to_learn(HORIZONS[0])} declared "
@@ -484,8 +522,9 @@ def learn_tooth_baseline(averages: list[np.ndarray], pinion_teeth: int,
     residuals = onto_template - np.array([others(slice(i, i + 1))[0] for i in range(count)])
     read_residuals = [weighted(residuals, reading) for reading in readings]
     grams = [r @ r.T for r in read_residuals]
-    directions_count = count // DIRECTIONS_PER if count >= DIRECTIONS_WINDOWS else 0
-    directions = [principal_directions(r, directions_count, gram) for r, gram in zip(read_residuals, grams)]
+    most = count // DIRECTIONS_PER if count >= DIRECTIONS_WINDOWS and not varied else 0
+    counts = [most if most and unexplained(r, most) < STRUCTURED else 0 for r in read_residuals]
+    directions = [principal_directions(r, k, gram) for r, k, gram in zip(read_residuals, counts, grams)]
     limits = np.zeros((len(horizons), readings.shape[0]))
     rng = np.random.default_rng(0)  # the same baseline from the same windows
     for row, horizon in enumerate(horizons):
@@ -496,14 +535,14 @@ def learn_tooth_baseline(averages: list[np.ndarray], pinion_teeth: int,
                    for first in firsts]
         for column, reading in enumerate(readings):
             # each span without the directions of the windows outside it, as a later window is without all's
-            read = np.array([without(span, principal_directions(read_residuals[column][kept], directions_count,
+            read = np.array([without(span, principal_directions(read_residuals[column][kept], counts[column],
                                                                 grams[column][np.ix_(kept, kept)]))
                              for span, kept in zip(weighted(spans, reading), outside)])
             worst = float(departures_of(read, pinion_teeth).max())
             if column:  # the mesh band: a few degrees of freedom a span, a tail the spans do not show
                 power = np.mean(np.abs(np.fft.rfft(read, axis=-1)) ** 2, axis=0)
                 worst = max(worst, gaussian_departure(power, read.shape[-1], pinion_teeth, rng))
-            limits[row, column] = MARGIN * worst
+            limits[row, column] = (DIRECTIONS_MARGIN if counts[column] else MARGIN) * worst
     thresholds = tuple((h, float(t)) for h, t in zip(horizons, limits[:, 0]))
     rows = [tuple(tuple(map(float, d)) for d in reading) for reading in directions]
     band_part = {} if band is None else {"band_weights": tuple(map(float, band)), "band_thresholds": tuple(
