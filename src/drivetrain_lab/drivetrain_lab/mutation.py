@@ -474,7 +474,7 @@ EXPLANATIONS: dict[str, dict[str, str]] = {
                 "x_correlation_spectra#11", "x_similarities#13", "x_similarities#19", "x_similarities#21",
                 "x_departures_of#10", "x_departures_of#11", "x_departures_of#15", "x_weighted#7", "x_weighted#12",
                 "x_healthy_spread#15", "x_healthy_spread#16", "x_band_weights#17", "x_band_weights#18",
-                "x_learn_tooth_baseline#131", "x_learn_tooth_baseline#132", "x_learn_tooth_baseline#149",
+                "x_learn_tooth_baseline#214", "x_learn_tooth_baseline#215", "x_learn_tooth_baseline#232",
                 "x_gaussian_departure#27", "x_gaussian_departure#28"),
         **_same("equivalent: numpy takes any negative size in reshape as the one to infer", "x_span_energies#12",
                 "x_wheel_sums#12", "x_pinion_turns#60"),
@@ -483,7 +483,7 @@ EXPLANATIONS: dict[str, dict[str, str]] = {
                                   "ratios of energies, as they are",
         "x_gaussian_departure#6": "equivalent: the conjugate spectrum turns each draw back in time, which gives "
                                   "the same span energies in the reverse order and so the same departure",
-        "x_learn_tooth_baseline#89": "equivalent: a column per order instead of per reading; only the readings' "
+        "x_learn_tooth_baseline#138": "equivalent: a column per order instead of per reading; only the readings' "
                                      "columns are filled and read",
         **_same("not told apart by a test: without `out`, numpy leaves the quotient uninitialised where the "
                 "spread is 0, which the median floor leaves only on a machine silent at more than half of the "
@@ -501,7 +501,7 @@ EXPLANATIONS: dict[str, dict[str, str]] = {
                               "for declared speeds spread over SPEED_SPAN, orders of magnitude over either bound",
         "x_speed_weights#25": "equivalent: the determinant is either rounding (every window at one distance) or, "
                               "for declared speeds spread over SPEED_SPAN, orders of magnitude over either bound",
-        "x.ToothTrend.__init__#18": "equivalent in what it returns: the last horizon's speeds are the same with the "
+        "x.ToothTrend.__init__#33": "equivalent in what it returns: the last horizon's speeds are the same with the "
                                     "longer history (the bound keeps the memory of a long run)",
         "x.ToothTrend.add#41": "equivalent: where every window is at the speed, the shape is the mean of the same "
                                "windows either way",
