@@ -654,6 +654,14 @@ def test_a_mesh_band_threshold_is_at_least_the_margin_over_the_gaussian_tail_of_
         POINTS, ZP, np.random.default_rng(1)), rel=0.1)
 
 
+def assert_each_refused(baseline: ToothBaseline, message: str, *damages: dict) -> None:
+    """Each of ``damages`` (entries replacing the saved ``baseline``'s) is refused by ``from_dict`` with ``message``."""
+    for damaged in damages:
+        with pytest.raises(ValueError) as refused:
+            ToothBaseline.from_dict(dict(baseline.to_dict(), **damaged))
+        assert str(refused.value) == message
+
+
 def test_a_tooth_baseline_s_mesh_band_round_trips_and_a_damaged_one_is_refused():
     baseline = ToothBaseline((1.0, 2.0, 3.0), ((5, 2.5), (10, 2.0)), 120, order_weights=(1.0, 1.0),
                              band_weights=(0.0, 1.4), band_thresholds=((5, 4.0), (10, 3.5)))
@@ -663,12 +671,10 @@ def test_a_tooth_baseline_s_mesh_band_round_trips_and_a_damaged_one_is_refused()
     assert ToothBaseline.from_dict(bare).band_weights == ()  # saved before the band: all orders only
     message = ("the baseline's mesh band is not 2 finite non-negative weights, not all zero, with a positive "
                "threshold for each of its horizons")
-    for damaged in (dict(band_weights=[1.0]), dict(band_weights=[0.0, 0.0]), dict(band_weights=[-1.0, 2.0]),
-                    dict(band_weights=[1.0, float("nan")]), dict(band_thresholds=[[5, 4.0]]),
-                    dict(band_thresholds=[[5, 4.0], [10, 0.0]]), dict(band_weights=[])):
-        with pytest.raises(ValueError) as refused:
-            ToothBaseline.from_dict(dict(baseline.to_dict(), **damaged))
-        assert str(refused.value) == message
+    assert_each_refused(baseline, message, dict(band_weights=[1.0]), dict(band_weights=[0.0, 0.0]),
+                        dict(band_weights=[-1.0, 2.0]), dict(band_weights=[1.0, float("nan")]),
+                        dict(band_thresholds=[[5, 4.0]]), dict(band_thresholds=[[5, 4.0], [10, 0.0]]),
+                        dict(band_weights=[]))
     longer = dict(baseline.to_dict(), template=[1.0, 2.0, 3.0, 4.0], order_weights=[1.0] * 3)
     with pytest.raises(ValueError, match="the baseline's mesh band is not 3 finite"):
         ToothBaseline.from_dict(dict(longer, band_weights=[0.5, 0.5]))
@@ -859,12 +865,10 @@ def test_a_tooth_baseline_s_directions_round_trip_and_damaged_ones_are_refused()
     assert ToothBaseline.from_dict(bare).order_directions == ()  # saved before the directions: none taken out
     message = ("the baseline's order directions are not orthonormal finite turns of its average's length, fewer "
                "than its declared windows")
-    for damaged in (dict(order_directions=[list(rows[0])[:-1]]), dict(order_directions=[[2 * v for v in rows[0]]]),
-                    dict(order_directions=[list(rows[0]), list(rows[0])]),
-                    dict(order_directions=[[float("nan")] * 8]), dict(order_directions=[list(rows[0])], windows=1)):
-        with pytest.raises(ValueError) as refused:
-            ToothBaseline.from_dict(dict(baseline.to_dict(), **damaged))
-        assert str(refused.value) == message
+    assert_each_refused(baseline, message, dict(order_directions=[list(rows[0])[:-1]]),
+                        dict(order_directions=[[2 * v for v in rows[0]]]),
+                        dict(order_directions=[list(rows[0]), list(rows[0])]),
+                        dict(order_directions=[[float("nan")] * 8]), dict(order_directions=[list(rows[0])], windows=1))
     with pytest.raises(ValueError, match="band directions are not orthonormal"):
         ToothBaseline.from_dict(dict(baseline.to_dict(), band_directions=[[1.0] * 8]))
     with pytest.raises(ValueError, match="band directions but no mesh band"):

@@ -106,11 +106,16 @@ def smoothed_power(power: np.ndarray, pinion_teeth: int) -> np.ndarray:
     return np.convolve(np.pad(power, half, mode="reflect"), np.full(2 * half + 1, 1.0 / (2 * half + 1)), "valid")
 
 
+def mean_power(deviations: np.ndarray) -> np.ndarray:
+    """The mean power of ``deviations`` (rows, one turn each) at each order (rfft bin)."""
+    return np.mean(np.abs(np.fft.rfft(deviations, axis=-1)) ** 2, axis=0)
+
+
 def healthy_spread(deviations: np.ndarray, pinion_teeth: int) -> np.ndarray:
     """The healthy ``deviations``' mean power at each order (rows: declared windows, each less the healthy average
     at its speed), smoothed (``smoothed_power``) and floored at its median: an order the healthy windows hardly
     hold is not raised over the others."""
-    smoothed = smoothed_power(np.mean(np.abs(np.fft.rfft(deviations, axis=-1)) ** 2, axis=0), pinion_teeth)
+    smoothed = smoothed_power(mean_power(deviations), pinion_teeth)
     return np.maximum(smoothed, float(np.median(smoothed)))
 
 
@@ -138,7 +143,7 @@ def band_weights(deviations: np.ndarray, template: np.ndarray, pinion_teeth: int
     G. C. Carter, IEEE Trans. ASSP 24(4), 1976, its Eckart weighting), which maximises a weak signal's deflection
     of a quadratic detector over noise of the same spectra."""
     spread = healthy_spread(deviations, pinion_teeth)
-    kept = np.mean(np.abs(np.fft.rfft(deviations, axis=-1)) ** 2, axis=0) / deviations.shape[0]
+    kept = mean_power(deviations) / deviations.shape[0]
     expected = smoothed_power(np.maximum(np.abs(np.fft.rfft(template)) ** 2 - kept, 0.0), pinion_teeth)
     return unit_rms(np.divide(np.sqrt(expected), spread, out=np.zeros_like(spread), where=spread > 0))
 
@@ -450,21 +455,22 @@ def gaussian_departure(power: np.ndarray, points: int, pinion_teeth: int, rng: n
     return float(np.quantile(departures_of(draws, pinion_teeth), NULL_QUANTILE))
 
 
-def unexplained(deviations: np.ndarray, count: int) -> float:
+def unexplained(deviations: np.ndarray, count: int, gram: np.ndarray | None = None) -> float:
     """The share of the variance of ``deviations`` (rows, centred) outside their first ``count`` principal
     directions, over that share for as many Gaussian deviations of their mean spectrum (``gaussian_deviations``,
     centred, a fixed seed): about 1 for stationary noise, less the more the rows move along a few shapes; 1 for a
-    silent machine."""
-    power = np.mean(np.abs(np.fft.rfft(deviations, axis=-1)) ** 2, axis=0)
-    draws = gaussian_deviations(power, deviations.shape[-1], deviations.shape[0], np.random.default_rng(0))
+    silent machine. ``gram``: the rows' Gram matrix where it is at hand."""
+    draws = gaussian_deviations(mean_power(deviations), deviations.shape[-1], deviations.shape[0],
+                                np.random.default_rng(0))
+    draws -= draws.mean(axis=0)
 
-    def outside(rows: np.ndarray) -> float:
-        values = np.sort(np.linalg.eigvalsh(rows @ rows.T))[::-1]
+    def outside(gram: np.ndarray) -> float:
+        values = np.sort(np.linalg.eigvalsh(gram))[::-1]
         total = float(values.sum())
         return float(values[count:].sum()) / total if total > 0 else 1.0
 
-    noise = outside(draws - draws.mean(axis=0))
-    return outside(deviations) / noise if noise > 0 else 1.0
+    noise = outside(draws @ draws.T)
+    return outside(deviations @ deviations.T if gram is None else gram) / noise if noise > 0 else 1.0
 
 
 def learn_tooth_baseline(averages: list[np.ndarray], pinion_teeth: int,
@@ -523,7 +529,8 @@ def learn_tooth_baseline(averages: list[np.ndarray], pinion_teeth: int,
     read_residuals = [weighted(residuals, reading) for reading in readings]
     grams = [r @ r.T for r in read_residuals]
     most = count // DIRECTIONS_PER if count >= DIRECTIONS_WINDOWS and not varied else 0
-    counts = [most if most and unexplained(r, most) < STRUCTURED else 0 for r in read_residuals]
+    counts = [most if most and unexplained(r, most, gram) < STRUCTURED else 0
+              for r, gram in zip(read_residuals, grams)]
     directions = [principal_directions(r, k, gram) for r, k, gram in zip(read_residuals, counts, grams)]
     limits = np.zeros((len(horizons), readings.shape[0]))
     rng = np.random.default_rng(0)  # the same baseline from the same windows
@@ -540,8 +547,7 @@ def learn_tooth_baseline(averages: list[np.ndarray], pinion_teeth: int,
                              for span, kept in zip(weighted(spans, reading), outside)])
             worst = float(departures_of(read, pinion_teeth).max())
             if column:  # the mesh band: a few degrees of freedom a span, a tail the spans do not show
-                power = np.mean(np.abs(np.fft.rfft(read, axis=-1)) ** 2, axis=0)
-                worst = max(worst, gaussian_departure(power, read.shape[-1], pinion_teeth, rng))
+                worst = max(worst, gaussian_departure(mean_power(read), read.shape[-1], pinion_teeth, rng))
             limits[row, column] = (DIRECTIONS_MARGIN if counts[column] else MARGIN) * worst
     thresholds = tuple((h, float(t)) for h, t in zip(horizons, limits[:, 0]))
     rows = [tuple(tuple(map(float, d)) for d in reading) for reading in directions]
