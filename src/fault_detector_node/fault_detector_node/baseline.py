@@ -7,7 +7,8 @@ calibration's standardised units (``FeatureBaseline``): detection then measures 
 machine's healthy windows, not from the calibration simulator's healthy gear, and the diagnosis sees the features
 shifted by the difference of the two healthy means. And the machine's healthy pinion average
 (``tooth_trend.ToothBaseline``), from which a cracked tooth departs before the features move. A machine whose
-healthy signature is cleaner or rougher than the calibration's is judged against itself.
+healthy signature is cleaner or rougher than the calibration's is judged against itself. With them, how long the
+machine's vibration lags its speed stream (``stream_lag``), at which every window is taken in orders.
 """
 from __future__ import annotations
 
@@ -18,6 +19,7 @@ import numpy as np
 
 from .analysis import AnalysisSettings, Baseline, WindowFeatures, learn_baseline
 from .classifier import DETECTION_FEATURES, FEATURE_NAMES, FaultClassifier, feature_vector
+from .stream_lag import MAX_LAG
 from .tooth_trend import ToothBaseline, learn_tooth_baseline, learnable
 
 # [calibration healthy windows' worth] of weight the calibration's healthy covariance keeps against the declared
@@ -61,6 +63,7 @@ class MachineBaseline:
     phase: Baseline
     features: FeatureBaseline | None = None  # None: a phase-portrait reference only (learned at start)
     tooth: ToothBaseline | None = None  # None: too few declared windows, or a baseline saved without one
+    speed_lag: float = 0.0  # [s] of the vibration behind the speed stream (stream_lag)
 
     def to_dict(self) -> dict:
         data = asdict(self.phase)
@@ -68,14 +71,19 @@ class MachineBaseline:
             data["features"] = asdict(self.features)
         if self.tooth is not None:
             data["tooth"] = self.tooth.to_dict()
+        if self.speed_lag:
+            data["speed_lag"] = self.speed_lag
         return data
 
     @classmethod
     def from_dict(cls, data: dict) -> "MachineBaseline":
         """ValueError names what is missing or wrong."""
         phase = Baseline.from_dict(data)
-        if not isinstance(data, dict) or "features" not in data:
-            return cls(phase)
+        lag = data.get("speed_lag", 0.0)
+        if isinstance(lag, bool) or not isinstance(lag, (int, float)) or not abs(lag) <= MAX_LAG:
+            raise ValueError(f"the baseline's speed_lag {lag!r} is not a lag of at most {MAX_LAG:g} s either way")
+        if "features" not in data:
+            return cls(phase, speed_lag=float(lag))
         tooth = ToothBaseline.from_dict(data["tooth"]) if "tooth" in data else None
         f = data["features"]
         try:
@@ -102,7 +110,7 @@ class MachineBaseline:
         for key, value in contrasts.items():
             if value is not None and not np.isfinite(value):
                 raise ValueError(f"the baseline's {key} {value} is not a number")
-        return cls(phase, FeatureBaseline(names, mean, covariance, (low, high), **contrasts), tooth)
+        return cls(phase, FeatureBaseline(names, mean, covariance, (low, high), **contrasts), tooth, float(lag))
 
     @classmethod
     def load(cls, path: str) -> "MachineBaseline":
@@ -128,14 +136,15 @@ def learn_machine_baseline(windows: list[np.ndarray], features: list[WindowFeatu
                            classifier: FaultClassifier | None,
                            pinion_averages: list[np.ndarray] = (),
                            comb_over_halfway_db: float | None = None,
-                           odd_comb_db: float | None = None) -> MachineBaseline:
+                           odd_comb_db: float | None = None, speed_lag: float = 0.0) -> MachineBaseline:
     """The baseline of windows declared healthy; the feature part needs the classifier (its standardisation), the
     tooth part the windows' pinion averages (``tooth_trend.pinion_average``), enough for a horizon
     (``tooth_trend.learnable``). ``comb_over_halfway_db``, ``odd_comb_db``: the machine's own contrasts for the
-    speed stream's fit (``monitor.declared_contrast``), kept with the features."""
+    speed stream's fit (``monitor.declared_contrast``), kept with the features; ``speed_lag`` [s]: the lag the
+    windows were taken in orders at (``stream_lag.learn_lag``)."""
     phase = learn_baseline(windows, sample_rate, shaft_frequencies, settings)
     if classifier is None:
-        return MachineBaseline(phase)
+        return MachineBaseline(phase, speed_lag=speed_lag)
     speeds = [f.shaft_frequency for f in features]
     tooth = learn_tooth_baseline(list(pinion_averages), settings.pinion_teeth, speeds) \
         if learnable(len(pinion_averages)) else None
@@ -146,4 +155,4 @@ def learn_machine_baseline(windows: list[np.ndarray], features: list[WindowFeatu
     covariance = ((n - 1) * own + PRIOR_WINDOWS * prior) / (n - 1 + PRIOR_WINDOWS)
     return MachineBaseline(phase, FeatureBaseline(FEATURE_NAMES, tuple(z.mean(axis=0)),
                                                   tuple(map(tuple, covariance)), (min(speeds), max(speeds)),
-                                                  comb_over_halfway_db, odd_comb_db), tooth)
+                                                  comb_over_halfway_db, odd_comb_db), tooth, speed_lag)

@@ -26,6 +26,7 @@ from .classifier import FaultClassifier, Verdict
 from .current_signature import CurrentSignature, current_signature
 from .labels import VerdictKind
 from .order_tracking import AngleGrid, angle_grid
+from .stream_lag import MAX_LAG, RawWindow, learn_lag
 from .tooth_change import CHANGE_THRESHOLD, ToothChange, tooth_change
 from .tooth_trend import Departure, ToothSignatures, ToothTrend, pinion_turns, signature
 
@@ -124,15 +125,16 @@ class SpeedHistory(StreamHistory):
         self._grid = (None, None)
         return super().add(block)
 
-    def angle_grid(self, t0: float, t1: float, n: int, sample_rate: float) -> AngleGrid:
-        """The ``order_tracking.AngleGrid`` of the window of ``n`` samples at ``sample_rate`` over [t0, t1) from
-        the speed samples covering it: the last one asked for is kept until the next block, since every channel
-        of a stream asks for the same. ValueError where the shaft does not turn forward over the window."""
-        key = (t0, t1, n, sample_rate)
+    def angle_grid(self, t0: float, t1: float, n: int, sample_rate: float, lag: float = 0.0) -> AngleGrid:
+        """The ``order_tracking.AngleGrid`` of the window of ``n`` samples at ``sample_rate`` over [t0, t1), whose
+        vibration lags the speed stream by ``lag`` [s], from the speed samples covering it: the last one asked for
+        is kept until the next block, since every channel of a stream asks for the same. ValueError where the shaft
+        does not turn forward over the window."""
+        key = (t0, t1, n, sample_rate, lag)
         if self._grid[0] != key:
-            times, speeds = self.samples(t0, t1)
+            times, speeds = self.samples(t0 - lag, t1 - lag)
             try:
-                self._grid = (key, angle_grid(n, sample_rate, t0, times, speeds))
+                self._grid = (key, angle_grid(n, sample_rate, t0, times, speeds, lag))
             except ValueError as error:
                 self._grid = (key, error)
         if isinstance(self._grid[1], ValueError):
@@ -373,9 +375,12 @@ class WindowMonitor:
         self.baseline, self.baseline_windows = baseline, baseline_windows
         self.machine: FeatureBaseline | None = None  # the machine's own healthy features; None: the calibration's
         self.tooth_trend: ToothTrend | None = None  # the departure from the machine's own pinion average
+        self.speed_lag = 0.0  # [s] of the vibration behind the speed stream, the machine's own (stream_lag)
         self._learning: list[tuple[np.ndarray, float | None]] = []
         self._declared = 0  # windows still to learn the machine's baseline from (0: not learning)
-        self._healthy: list[tuple[np.ndarray, float | None, WindowFeatures, np.ndarray, float]] = []
+        # the declared windows: (analysed samples, shaft frequency, features, pinion average, speed fit, as arrived)
+        self._healthy: list[tuple[np.ndarray, float | None, WindowFeatures, np.ndarray, SpeedFit | None,
+                                  RawWindow]] = []
         self._last_fr: float | None = None
         self._fitted_fr: float | None = None  # [Hz] the speed stream's at the last window it fitted; None: none yet
         self._run: int | None = None
@@ -396,13 +401,15 @@ class WindowMonitor:
                              f"machine's analysis takes {self.settings.tsa_points}: it belongs to another machine")
         self.baseline, self.machine = baseline.phase, baseline.features
         self.tooth_trend = ToothTrend(baseline.tooth, self.settings.pinion_teeth) if baseline.tooth else None
+        self.speed_lag = baseline.speed_lag
 
     @property
     def machine_baseline(self) -> MachineBaseline | None:
         """The baseline in use: the phase-portrait reference, and this machine's features once it has any."""
         if self.baseline is None:
             return None
-        return MachineBaseline(self.baseline, self.machine, self.tooth_trend.baseline if self.tooth_trend else None)
+        return MachineBaseline(self.baseline, self.machine, self.tooth_trend.baseline if self.tooth_trend else None,
+                               self.speed_lag)
 
     @property
     def comb_thresholds(self) -> tuple[float, float]:
@@ -495,7 +502,9 @@ class WindowMonitor:
                 break
             samples = self._buffer[:n]
             fr = speed.shaft_frequency(t0, t1)
-            event = self._analyse(samples, start, n, fr, lambda: speed.angle_grid(t0, t1, n, self.rate))
+            event = self._analyse(samples, start, n, fr,
+                                  lambda: speed.angle_grid(t0, t1, n, self.rate, self.speed_lag),
+                                  lambda: RawWindow(samples.copy(), t0, *speed.samples(t0 - MAX_LAG, t1 + MAX_LAG)))
             covered = current.window(t0, t1) if current is not None else None
             if covered is not None and event.report[0].shaft_frequency > 0:
                 event.current = current_signature(*covered, event.report[0].shaft_frequency)
@@ -503,6 +512,35 @@ class WindowMonitor:
             self._buffer = self._buffer[step:]
             self._buffer_start += step
         return events
+
+    def _pinion_turns(self, signals: dict) -> np.ndarray:
+        return pinion_turns(signals["angle"], self.settings.tsa_points, self.settings.pinion_teeth,
+                            self.settings.wheel_teeth)
+
+    def _learn_declared(self) -> MachineBaseline:
+        """The baseline of the declared windows, each taken in orders again at the machine's own lag of the
+        vibration behind the speed stream (``stream_lag``), where it is learnt to be other than the one in use."""
+        lag = learn_lag([h[5] for h in self._healthy], self.rate, self.settings)
+        healthy = self._healthy
+        if lag != self.speed_lag:
+            healthy = []
+            for h in self._healthy:
+                raw = h[5]
+                n = raw.samples.shape[0]
+                tracked = self._order_tracked(raw.samples, lambda: angle_grid(n, self.rate, raw.start,
+                                                                               raw.speed_times, raw.speeds, lag))
+                if tracked is None:  # the window as it was judged
+                    healthy.append(h)
+                    continue
+                features, signals, analysed = tracked
+                healthy.append((analysed[0], analysed[1], features, self._pinion_turns(signals).mean(axis=0), h[4],
+                                raw))
+        fits = [h[4] for h in healthy if h[4] is not None]
+        return learn_machine_baseline(
+            [h[0] for h in healthy], [h[2] for h in healthy], self.rate, [h[1] for h in healthy], self.settings,
+            self.classifier, [h[3] for h in healthy],
+            declared_contrast([f.over_halfway_db for f in fits], COMB_OVER_HALFWAY_DB),
+            declared_contrast([f.odd_db for f in fits], ODD_COMB_DB), lag)
 
     def _order_tracked(self, samples: np.ndarray, grid) -> tuple | None:
         """The window's features, signals and (resampled samples, mean shaft frequency) in orders (resampled at
@@ -516,7 +554,7 @@ class WindowMonitor:
             return None
         return dataclasses.replace(features, shaft_frequency_source=ORDER_TRACKED), signals, (resampled, fr)
 
-    def _analyse(self, samples: np.ndarray, start: int, n: int, fr: float | None, grid) -> MonitorEvent:
+    def _analyse(self, samples: np.ndarray, start: int, n: int, fr: float | None, grid, raw) -> MonitorEvent:
         # Where the speed stream covers the window, the window is taken in orders: its speed may change (a ramp, a
         # fluctuating load) without smearing the lines. Elsewhere it is judged only at a steady speed, told by
         # the signal's own estimate holding from the last window.
@@ -548,21 +586,15 @@ class WindowMonitor:
         learned = None
         change = average = None
         if not why:  # a usable speed: the pinion's turns, and whether a tooth changed in them, whatever the verdict
-            turns = pinion_turns(signals["angle"], self.settings.tsa_points, self.settings.pinion_teeth,
-                                 self.settings.wheel_teeth)
+            turns = self._pinion_turns(signals)
             average, change = turns.mean(axis=0), tooth_change(turns, self.settings.pinion_teeth)
         if self._declared and not why:
-            self._healthy.append((analysed[0].copy(), analysed[1], features, average, fit))
+            self._healthy.append((analysed[0].copy(), analysed[1], features, average, fit, raw()))
             self._declared -= 1
             total = len(self._healthy) + self._declared
             why = f"learning this machine's healthy baseline: window {len(self._healthy)} of {total}"
             if not self._declared:
-                fits = [h[4] for h in self._healthy if h[4] is not None]
-                learned = learn_machine_baseline(
-                    [h[0] for h in self._healthy], [h[2] for h in self._healthy], self.rate,
-                    [h[1] for h in self._healthy], self.settings, self.classifier, [h[3] for h in self._healthy],
-                    declared_contrast([f.over_halfway_db for f in fits], COMB_OVER_HALFWAY_DB),
-                    declared_contrast([f.odd_db for f in fits], ODD_COMB_DB))
+                learned = self._learn_declared()
                 self.use_baseline(learned)
                 self._healthy = []
         if not why and self.classifier is not None:

@@ -5,6 +5,12 @@ Integrating the measured shaft speed over the window gives the shaft angle at ev
 signal at equally spaced angles gives, sample for sample, what a shaft turning at the window's mean speed would
 have produced: its lines stand at their orders times the mean speed again, and the analysis made for constant
 speed (spectrum, sidebands, TSA, phase portrait) applies unchanged.
+
+The vibration reaches the samples later than the shaft turns: through the structure's path and the accelerometer
+chain's anti-aliasing filter, while the speed stream comes from the drive. At a steady speed a lag only turns the
+window's angles; while the speed changes it stretches them, and a pattern that stands still in the shaft's angle
+smears in the window's (``stream_lag``). The grid takes the angle at each sample from the speed stream ``lag``
+seconds earlier.
 """
 from __future__ import annotations
 
@@ -43,11 +49,13 @@ class AngleGrid:
         return self.outer * (d * (u + 1.0) - a * above) / 6.0 + self.inner * (b * below - c * u) / 2.0
 
 
-def angle_grid(n: int, sample_rate: float, start: float, speed_times: np.ndarray, speeds: np.ndarray) -> AngleGrid:
+def angle_grid(n: int, sample_rate: float, start: float, speed_times: np.ndarray, speeds: np.ndarray,
+               lag: float = 0.0) -> AngleGrid:
     """The ``AngleGrid`` of a window of ``n`` samples taken at ``sample_rate`` from time ``start``, resampled to as
-    many equal shaft-angle increments over the window. ValueError for a shaft that does not turn forward over it."""
+    many equal shaft-angle increments over the window, the vibration at each sample being the shaft's ``lag`` [s]
+    before it (negative: after). ValueError for a shaft that does not turn forward over it."""
     times = start + np.arange(n) / sample_rate
-    angle = shaft_angle(times, speed_times, speeds)
+    angle = shaft_angle(times - lag, speed_times, speeds)
     if not np.all(np.diff(angle) > 0):
         raise ValueError("the shaft does not turn forward over the whole window")
     # n samples over n - 1 sample intervals, at the mean angular speed of the window: the instant each equal
