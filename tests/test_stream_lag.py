@@ -61,15 +61,33 @@ class Machine:
         return RawWindow(self.samples(start, 1.0), start, *self.speed(start - MAX_LAG, start + 1.0 + MAX_LAG))
 
 
-@pytest.mark.parametrize("lag", [2.3e-3, -3.6e-3])
+# [s] between the grid's points, and next to its ends
+@pytest.mark.parametrize("lag", [2.3e-3, -3.6e-3, 6.6e-3, -6.6e-3])
 def test_the_lag_is_found_where_the_windows_are_most_synchronous(lag):
     machine = Machine(lag)
     windows = [machine.window(start) for start in np.arange(0.0, 6.0, 0.5)]
-    assert learn_lag(windows, RATE, SETTINGS) == pytest.approx(lag, abs=0.2e-3)
+    assert learn_lag(windows, RATE, SETTINGS) == pytest.approx(lag, abs=0.05e-3)  # 0.01 ms off, measured
     # where the speed changes fastest (from 4 s) the true lag makes the window synchronous, the speed stream's own
     # instants smear it
     assert synchronous_share(windows[8], lag, RATE, SETTINGS) > 0.99
     assert synchronous_share(windows[8], 0.0, RATE, SETTINGS) < 0.8
+
+
+@pytest.mark.parametrize("lag", [9.5e-3, -9.5e-3])
+def test_a_lag_beyond_the_searched_range_is_its_end(lag):
+    machine = Machine(lag)
+    windows = [machine.window(start) for start in np.arange(0.0, 6.0, 0.5)]
+    assert learn_lag(windows, RATE, SETTINGS) == math.copysign(MAX_LAG, lag)
+
+
+def test_the_synchronous_share_is_the_vibration_s_not_its_size_or_offset():
+    window = Machine(2.3e-3).window(4.0)
+    share = synchronous_share(window, 1.0e-3, RATE, SETTINGS)
+    for changed in (10.0 * window.samples, window.samples + 5.0):
+        assert synchronous_share(RawWindow(changed, window.start, window.speed_times, window.speeds), 1.0e-3, RATE,
+                                 SETTINGS) == pytest.approx(share, abs=1e-9)
+    silent = RawWindow(np.zeros_like(window.samples), window.start, window.speed_times, window.speeds)
+    assert synchronous_share(silent, 1.0e-3, RATE, SETTINGS) == 0.0
 
 
 def test_no_lag_is_told_from_a_steady_speed_or_from_no_usable_window():
@@ -78,6 +96,9 @@ def test_no_lag_is_told_from_a_steady_speed_or_from_no_usable_window():
     assert learn_lag([], RATE, SETTINGS) == 0.0
     standing = RawWindow(np.ones(20000), 0.0, np.arange(0.0, 1.02, 0.001), np.zeros(1020))
     assert learn_lag([standing], RATE, SETTINGS) == 0.0
+    # windows the shaft does not turn forward over are left out, wherever they lie among the usable
+    moving = Machine(2.3e-3)
+    assert learn_lag([standing] * 3 + [moving.window(4.0)], RATE, SETTINGS) == pytest.approx(2.3e-3, abs=0.05e-3)
 
 
 def test_the_order_tracking_takes_the_angle_the_lag_earlier():

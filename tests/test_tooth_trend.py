@@ -545,7 +545,19 @@ def test_over_a_sweep_a_horizon_s_threshold_judges_each_span_against_the_others_
     spans = np.array([(onto[i:i + horizon] - others(i)).mean(axis=0) for i in range(len(averages) - horizon + 1)])
     residuals = onto - np.array([speed_weights(f, speeds, slice(i, i + 1)) for i, f in enumerate(speeds)]) @ onto
     assert baseline.thresholds == ((horizon, pytest.approx(span_threshold(spans, weights, residuals), rel=1e-9)),)
-    assert baseline.band_weights == () and baseline.band_thresholds == ()  # not read over a sweep
+    assert len(averages) < BAND_WINDOWS and baseline.band_weights == () and baseline.band_thresholds == ()
+
+
+def test_over_a_sweep_the_band_expects_a_fault_s_power_where_the_declared_windows_mean_average_holds_it():
+    speeds = FR * (1 + 0.08 * np.sin(np.arange(BAND_WINDOWS) / 2))
+    averages = swept_averages(speeds, 0.3, seed=23)
+    baseline = learn_tooth_baseline(averages, ZP, list(speeds))
+    onto = np.array([aligned(a, np.array(baseline.template)) for a in averages])
+    fitted = np.array([speed_weights(f, speeds) for f in speeds]) @ onto
+    assert np.allclose(baseline.band_weights, band_weights(onto - fitted, fitted.mean(axis=0), ZP), rtol=1e-12)
+    assert [h for h, _ in baseline.band_thresholds] == [h for h, _ in baseline.thresholds]
+    assert all(t > 0 for _, t in baseline.band_thresholds)
+    assert ToothBaseline.from_dict(baseline.to_dict()) == baseline
 
 
 def test_a_sweep_declared_below_1_hz_is_learnt_as_the_same_sweep_faster():

@@ -89,6 +89,7 @@ TARGETS = [
     Target("fault_detector_node", "current_signature.py", CURRENT_TESTS),
     Target("fault_detector_node", "labels.py", DETECTOR_UNIT_TESTS),
     Target("fault_detector_node", "tooth_trend.py", ("tests/test_tooth_trend.py",)),
+    Target("fault_detector_node", "stream_lag.py", ("tests/test_stream_lag.py",)),
 ]
 STATUSES = ("killed", "survived", "no tests", "timeout", "suspicious", "skipped", "segfault",
             "check was interrupted by user", "not checked")

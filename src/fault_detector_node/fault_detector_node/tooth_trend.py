@@ -22,10 +22,9 @@ the rates are in docs/machine_evaluation.md):
   its spread in a few bands of orders, a crack spreads over all of them), and read as the largest energy over
   ``SPAN`` adjacent pitches over the median such energy: noise lowers both alike, a crack raises one. A crack
   that stands under the healthy spread of 5 windows stands over that of 40.
-- Where the healthy average was declared at one speed, the departure is read a second time in the mesh band
-  (``band_weights``): a local tooth fault modulates the mesh vibration, so its departure's power lies around the
-  mesh harmonics the healthy average holds most of, and there each order is weighed by its expected power over
-  the healthy spread (Eckart's weighting). On paper_realistic an early crack's departure stands over the healthy
+- The departure is read a second time in the mesh band (``band_weights``): a local tooth fault modulates the mesh
+  vibration, so its departure's power lies around the mesh harmonics the healthy average holds most of, and there
+  each order is weighed by its expected power over the healthy spread (Eckart's weighting). On paper_realistic an early crack's departure stands over the healthy
   spread in orders 30-60 (the 2nd and 3rd mesh harmonics), 0.1-0.8 of it in one window, and at about 0.03 (the
   estimate's own noise) elsewhere; a ±10 % random load raises the spread there fourfold, and whitened over all
   orders the crack no longer stands out. A tooth departs where either reading exceeds its own threshold.
@@ -315,7 +314,7 @@ class ToothBaseline:
     their shaft frequencies, and the average at a speed is their local regression there (``speed_weights``).
     ``order_weights`` weigh a departure's orders (``order_weights()``); a baseline without them weighs all alike.
     ``band_weights`` and ``band_thresholds`` read it in the mesh band too (``band_weights()``, one threshold per
-    horizon of ``thresholds``); a baseline without them, or declared at speeds that differ, reads all orders only."""
+    horizon of ``thresholds``); a baseline without them reads all orders only."""
 
     template: tuple[float, ...]
     thresholds: tuple[tuple[int, float], ...]  # (horizon [windows], threshold [-]), shortest first
@@ -480,14 +479,13 @@ def learn_tooth_baseline(averages: list[np.ndarray], pinion_teeth: int,
     regress on the speed (``speed_weights``), and the order weights of their departures from it (``order_weights``).
     The threshold of each horizon it can learn (``learnable``): MARGIN over the largest weighted departure of any
     that many consecutive declared windows from the average of all the others (at each window's speed), which is
-    what a later healthy window is judged by (an average that held the windows judged would flatter them). At one
-    speed and from BAND_WINDOWS declared windows on, the mesh band too (``band_weights``), with its own thresholds,
+    what a later healthy window is judged by (an average that held the windows judged would flatter them). From
+    BAND_WINDOWS declared windows on, the mesh band too (``band_weights``), with its own thresholds,
     learnt alike but over the Gaussian tail of those departures' spectrum where that is larger
     (``gaussian_departure``): whitened over all orders a span holds hundreds of degrees of freedom and the margin
     over the declared spans covers the tail of their departure (no false alarm in all orders on any machine of
-    docs/machine_evaluation.md or docs/outside_evaluation.md), in the band a few. Not at speeds that differ: there
-    the band holds the harmonics whose change with speed the regression follows least well (on paper_realistic's
-    60-50-60 Hz sweep the band alarmed in 10 % of one machine's later healthy windows, all orders in none).
+    docs/machine_evaluation.md or docs/outside_evaluation.md), in the band a few. Declared at speeds that differ,
+    the band's expected power is that of the declared windows' mean average.
     At one speed and from DIRECTIONS_WINDOWS declared windows on, each reading takes out the healthy directions of
     its weighted leave-one-out deviations (``principal_directions``, count // DIRECTIONS_PER of them) where the
     windows move along them (``unexplained`` under STRUCTURED); a span is judged without the directions of the
@@ -522,7 +520,9 @@ def learn_tooth_baseline(averages: list[np.ndarray], pinion_teeth: int,
             return at @ np.linalg.solve(gram - at.T @ at, moments - at.T @ onto_template[judged])
     healthy = onto_template - fitted
     weights = order_weights(healthy, pinion_teeth)
-    band = None if varied or count < BAND_WINDOWS else band_weights(healthy, fitted, pinion_teeth)
+    # over a sweep a local fault's expected power is that of the declared windows' mean average
+    band = None if count < BAND_WINDOWS else band_weights(healthy, fitted.mean(axis=0) if varied else fitted,
+                                                          pinion_teeth)
     readings = np.array([weights] if band is None else [weights, band])  # all orders, the mesh band
     # each window against the others' average at its speed, as a later healthy window is judged, in each reading
     residuals = onto_template - np.array([others(slice(i, i + 1))[0] for i in range(count)])
@@ -557,7 +557,7 @@ def learn_tooth_baseline(averages: list[np.ndarray], pinion_teeth: int,
     if varied:
         return ToothBaseline(tuple(map(float, template)), thresholds, count,
                              tuple(tuple(map(float, a)) for a in onto_template), tuple(map(float, speeds)), kept,
-                             order_directions=rows[0])
+                             order_directions=rows[0], **band_part)
     return ToothBaseline(tuple(map(float, np.linalg.solve(gram, moments)[0])), thresholds, count,
                          order_weights=kept, order_directions=rows[0], **band_part)
 
