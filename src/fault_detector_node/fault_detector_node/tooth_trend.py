@@ -23,11 +23,12 @@ the rates are in docs/machine_evaluation.md):
   ``SPAN`` adjacent pitches over the median such energy: noise lowers both alike, a crack raises one. A crack
   that stands under the healthy spread of 5 windows stands over that of 40.
 - The departure is read a second time in the mesh band (``band_weights``): a local tooth fault modulates the mesh
-  vibration, so its departure's power lies around the mesh harmonics the healthy average holds most of, and there
-  each order is weighed by its expected power over the healthy spread (Eckart's weighting). On paper_realistic an
-  early crack's departure stands over the healthy spread in orders 30-60 (the 2nd and 3rd mesh harmonics), 0.1-0.8
-  of it in one window, and at about 0.03 (the estimate's own noise) elsewhere; a ±10 % random load raises the spread there fourfold, and whitened over all
-  orders the crack no longer stands out. A tooth departs where either reading exceeds its own threshold.
+  vibration, so its departure's power lies around the mesh harmonics the healthy average holds most of, and there each
+  order is weighed by its expected power over the healthy spread (Eckart's weighting). On paper_realistic an early
+  crack's departure stands over the healthy spread in orders 30-60 (the 2nd and 3rd mesh harmonics), 0.1-0.8 of it in
+  one window, and at about 0.03 (the estimate's own noise) elsewhere; a ±10 % random load raises the spread there
+  fourfold, and whitened over all orders the crack no longer stands out. A tooth departs where either reading exceeds
+  its own threshold.
 - In each reading, the directions along which the declared windows' deviations vary most are taken out
   (``principal_directions``, one per ``DIRECTIONS_PER`` declared windows, at one declared speed and from
   ``DIRECTIONS_WINDOWS`` on): the residual of principal components, the squared prediction error of J. E. Jackson
