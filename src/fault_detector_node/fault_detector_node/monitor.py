@@ -222,6 +222,18 @@ def declared_contrast(contrasts, default: float) -> float | None:
     return float(min(read) - COMB_MARGIN_DB)
 
 
+@dataclass(frozen=True)
+class DeclaredWindow:
+    """A window of the declared healthy period, as analysed and as it arrived."""
+
+    analysed: np.ndarray  # the samples analysed (in orders where the speed stream covered the window)
+    shaft_frequency: float | None  # [Hz]
+    features: WindowFeatures
+    average: np.ndarray  # its pinion's synchronous average
+    fit: SpeedFit | None  # the speed stream's fit to it, where it was read
+    raw: RawWindow
+
+
 @dataclass
 class MonitorEvent:
     problem: str = ""  # what went wrong with the stream, if anything
@@ -378,9 +390,7 @@ class WindowMonitor:
         self.speed_lag = 0.0  # [s] of the vibration behind the speed stream, the machine's own (stream_lag)
         self._learning: list[tuple[np.ndarray, float | None]] = []
         self._declared = 0  # windows still to learn the machine's baseline from (0: not learning)
-        # the declared windows: (analysed samples, shaft frequency, features, pinion average, speed fit, as arrived)
-        self._healthy: list[tuple[np.ndarray, float | None, WindowFeatures, np.ndarray, SpeedFit | None,
-                                  RawWindow]] = []
+        self._healthy: list[DeclaredWindow] = []
         self._last_fr: float | None = None
         self._fitted_fr: float | None = None  # [Hz] the speed stream's at the last window it fitted; None: none yet
         self._run: int | None = None
@@ -520,27 +530,25 @@ class WindowMonitor:
     def _learn_declared(self) -> MachineBaseline:
         """The baseline of the declared windows, each taken in orders again at the machine's own lag of the
         vibration behind the speed stream (``stream_lag``), where it is learnt to be other than the one in use."""
-        lag = learn_lag([h[5] for h in self._healthy], self.rate, self.settings)
-        healthy = self._healthy
-        if lag != self.speed_lag:
-            healthy = []
-            for h in self._healthy:
-                raw = h[5]
-                n = raw.samples.shape[0]
-                tracked = self._order_tracked(raw.samples, lambda: angle_grid(n, self.rate, raw.start,
-                                                                               raw.speed_times, raw.speeds, lag))
-                if tracked is None:  # the window as it was judged
-                    healthy.append(h)
-                    continue
-                features, signals, analysed = tracked
-                healthy.append((analysed[0], analysed[1], features, self._pinion_turns(signals).mean(axis=0), h[4],
-                                raw))
-        fits = [h[4] for h in healthy if h[4] is not None]
+        lag = learn_lag([h.raw for h in self._healthy], self.rate, self.settings)
+        healthy = self._healthy if lag == self.speed_lag else [self._at_lag(h, lag) for h in self._healthy]
+        fits = [h.fit for h in healthy if h.fit is not None]
         return learn_machine_baseline(
-            [h[0] for h in healthy], [h[2] for h in healthy], self.rate, [h[1] for h in healthy], self.settings,
-            self.classifier, [h[3] for h in healthy],
+            [h.analysed for h in healthy], [h.features for h in healthy], self.rate,
+            [h.shaft_frequency for h in healthy], self.settings, self.classifier, [h.average for h in healthy],
             declared_contrast([f.over_halfway_db for f in fits], COMB_OVER_HALFWAY_DB),
             declared_contrast([f.odd_db for f in fits], ODD_COMB_DB), lag)
+
+    def _at_lag(self, declared: DeclaredWindow, lag: float) -> DeclaredWindow:
+        """The declared window taken in orders with its vibration ``lag`` [s] behind the speed stream; as it was
+        where the speed stream cannot take it so."""
+        raw = declared.raw
+        tracked = self._order_tracked(raw.samples, lambda: angle_grid(raw.samples.shape[0], self.rate, raw.start,
+                                                                       raw.speed_times, raw.speeds, lag))
+        if tracked is None:
+            return declared
+        features, signals, (analysed, fr) = tracked
+        return DeclaredWindow(analysed, fr, features, self._pinion_turns(signals).mean(axis=0), declared.fit, raw)
 
     def _order_tracked(self, samples: np.ndarray, grid) -> tuple | None:
         """The window's features, signals and (resampled samples, mean shaft frequency) in orders (resampled at
@@ -589,7 +597,7 @@ class WindowMonitor:
             turns = self._pinion_turns(signals)
             average, change = turns.mean(axis=0), tooth_change(turns, self.settings.pinion_teeth)
         if self._declared and not why:
-            self._healthy.append((analysed[0].copy(), analysed[1], features, average, fit, raw()))
+            self._healthy.append(DeclaredWindow(analysed[0].copy(), analysed[1], features, average, fit, raw()))
             self._declared -= 1
             total = len(self._healthy) + self._declared
             why = f"learning this machine's healthy baseline: window {len(self._healthy)} of {total}"
