@@ -83,7 +83,7 @@ def test_a_lag_beyond_the_searched_range_is_its_end(lag):
 def test_the_synchronous_share_is_the_vibration_s_not_its_size_or_offset():
     window = Machine(2.3e-3).window(4.0)
     share = synchronous_share(window, 1.0e-3, RATE, SETTINGS)
-    for changed in (10.0 * window.samples, window.samples + 5.0):
+    for changed in (10.0 * window.samples, 0.01 * window.samples, window.samples + 5.0):
         assert synchronous_share(RawWindow(changed, window.start, window.speed_times, window.speeds), 1.0e-3, RATE,
                                  SETTINGS) == pytest.approx(share, abs=1e-9)
     silent = RawWindow(np.zeros_like(window.samples), window.start, window.speed_times, window.speeds)

@@ -509,6 +509,16 @@ EXPLANATIONS: dict[str, dict[str, str]] = {
         "x.ToothSignatures.match#16": "equivalent: every type with a voter starts at the same value, so adding one "
                                       "to each leaves the largest tally where it is",
     },
+    "stream_lag": {
+        "x_learn_lag#11": "not told apart by a test: reading 50 of more than 30 declared windows instead of 30 "
+                          "changes the cost, and the lag only by the spread of the windows' shares; the tests' "
+                          "machines give the same lag from any of their windows",
+        "x_learn_lag#24": "a timeout: a grid of half a million lags, stopped by the run's time limit",
+        **_same(BOUNDARY, "x_learn_lag#46"),
+        **_same("equivalent: at the largest share the curvature is never positive (neither neighbour is larger), "
+                "and zero only where three neighbouring shares are equal, which no window of a turning shaft "
+                "gives", "x_learn_lag#67", "x_learn_lag#68"),
+    },
 }
 
 
