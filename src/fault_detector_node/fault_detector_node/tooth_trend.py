@@ -68,7 +68,8 @@ DIRECTIONS_PER = 4
 # The margin where the healthy directions are taken out: each span is judged without the directions of a
 # different set of windows, and its departure's tail is longer. On the tooth calibration's machines under the
 # evaluation's random load (seeds 11-14, sweeps/margin_load_healthy.yaml) MARGIN left 9 of 316 later healthy
-# windows over it (one machine 11 %), 1.6 one, 1.65 and over none; at their steady supplies none from 1.3 on.
+# windows over it (one machine 11 %), 1.6 one, 1.65 and over none; at their steady supplies none from 1.3 on. With
+# the windows taken in orders at the machine's lag (stream_lag): 1 of 316 at 1.3-1.5, none from 1.6.
 DIRECTIONS_MARGIN = 1.7
 # The directions are taken out of a reading only where the declared windows move along them: where they leave
 # less than STRUCTURED of the variance outside them that Gaussian deviations of the same spectrum leave outside
