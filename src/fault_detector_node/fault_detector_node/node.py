@@ -170,7 +170,8 @@ class FaultDetectorNode(Node):
 
     def _on_learned(self, baseline: MachineBaseline) -> None:
         low, high = baseline.features.shaft_frequency_range if baseline.features else (float("nan"),) * 2
-        text = f"learned this machine's healthy baseline ({baseline.phase.windows} windows, {low:.1f}-{high:.1f} Hz)"
+        text = (f"learned this machine's healthy baseline ({baseline.phase.windows} windows, {low:.1f}-{high:.1f} Hz, "
+                f"its vibration {1e3 * baseline.speed_lag:.2f} ms behind the speed stream)")
         if self._baseline_file:
             saved, said = self._write_baseline(baseline)
             text += f"; {said}"
