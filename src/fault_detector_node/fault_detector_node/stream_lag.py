@@ -6,7 +6,7 @@ zeta 0.03) and through the acquisition's anti-aliasing filter (half a linear-pha
 twin's). At a steady speed the lag only turns the window's angles, which the tooth trend's alignment undoes. While
 the speed changes the angle the speed stream gives runs ahead of the vibration's by the speed's change times the
 lag, and a high order smears: on paper_realistic under its 60-50-60 Hz sweep (about 5 % of the speed within a
-window) the sixth mesh harmonic turns by about 1.6 rad over a window at 2.5 ms. The wheel's pitch errors, whose
+window) the sixth mesh harmonic turns by about 2.5 rad over a window at 2.5 ms. The wheel's pitch errors, whose
 response fills the orders around it, then no longer separate from the pinion's average (``tooth_trend
 .pinion_turns``) and leave in it a pattern that depends on where the wheel stood at the window's start.
 
