@@ -2,16 +2,17 @@
 its machine's healthy average (``fault_detector_node.tooth_trend.ToothSignatures``).
 
 The recordings are fleet bags (sweeps/tooth_signatures_healthy.yaml, sweeps/tooth_signatures_faults.yaml): the
-paper_realistic machine with imperfection seeds that the held-out evaluation (``machine_evaluation``, seeds 1 and
-2) never uses, each at three steady supplies over 50-60 Hz (a departure rings the structure's resonances, which
-last longer in angle the faster the shaft turns, so its shape changes with speed). Per machine and supply: its
-healthy bag's first ``DECLARED_WINDOWS`` windows declared healthy; each fault bag judged against that baseline through
-the replay path; the fault's template is the signature of the recording's mean departure from its
-HORIZONS[0]-th judged window on; as many templates vote as there are machines. The similarity threshold is set
-by the machines against each other: every departing window of a stage >= 2 recording matched against the
-templates of the other machines alone (at every supply, one vote fewer); the threshold is the
-``THRESHOLD_PERCENTILE``-th percentile of those that named the right type, so that shapes as alike as one
-machine's are to another's are named.
+paper_realistic machine with imperfection seeds that the held-out evaluation (``machine_evaluation``, seeds 1 and 2)
+never uses, each at three steady supplies over 50-60 Hz (a departure rings the structure's resonances, which last
+longer in angle the faster the shaft turns, so its shape changes with speed), each under the evaluation's +-10 %
+random load (a fluctuating load changes the shape a departure averages to, and templates learnt under it name a
+steady load's departures as well as a steady load's templates do; docs/model_parameters.md). Per machine and supply:
+its healthy bag's first ``DECLARED_WINDOWS`` windows declared healthy; each fault bag judged against that baseline
+through the replay path; the fault's template is the signature of the recording's mean departure from its
+HORIZONS[0]-th judged window on; as many templates vote as there are machines. The similarity threshold is set by
+the machines against each other: every departing window of a stage >= 2 recording matched against the templates of
+the other machines alone (at every supply, one vote fewer); the threshold is the ``THRESHOLD_PERCENTILE``-th
+percentile of those that named the right type, so that shapes as alike as one machine's are to another's are named.
 
 Writes the signatures into the packaged model (its ``tooth_signatures``; the source file, as ``calibration``
 does). Usage: python -m drivetrain_lab.tooth_calibration [--workers N | --scheduler tcp://HOST:8786]
