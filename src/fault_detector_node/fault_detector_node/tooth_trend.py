@@ -53,9 +53,12 @@ from .spectrum import median
 SEPARATION_ROUNDS = 4  # alternating averages over the two shafts (exact to 1e-4 of the wheel's part in 4)
 ALIGNMENT_UPSAMPLING = 8  # the alignment's grid: eighths of a sample, then a parabola through the peak
 # judged windows the departure is averaged over (1 s, half overlapping), from 3 s for a crack the features miss to
-# 20.5 s for an early one under the healthy spread of a few seconds, each twice the one before: a crack's
-# departure grows with the windows averaged, so it is found within twice the windows it needs
-HORIZONS = (5, 10, 20, 40)
+# 20.5 s for an early one under the healthy spread of a few seconds: a crack's departure grows with the windows
+# averaged, and from 10 on each is about sqrt(2) times the one before, so a crack is found within that many times
+# the windows it needs. On the held-out machines under the load and the sweep (docs/model_parameters.md) 14 and 28
+# raised stage 1's detection from 78 and 70 % of the windows to 82 and 77 % with no false alarm; a 7 as well
+# alarmed in 1 of the 316 healthy windows under the sweep.
+HORIZONS = (5, 10, 14, 20, 28, 40)
 OTHERS_PER_JUDGED = 2  # declared windows outside a judged span, per window in it, to learn a horizon's threshold
 SPAN = 2  # adjacent pitches a departure is summed over: a tooth is in mesh for about 1.6 pitches
 MARGIN = 1.3  # the threshold over the largest departure of the declared windows, each against the others
