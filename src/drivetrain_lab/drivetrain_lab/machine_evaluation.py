@@ -156,8 +156,8 @@ def write_report(results: dict, operating: dict, path: Path, seconds: float) -> 
              "departure's shape where that is as alike one of the tooth signatures as the calibration's machines are"
              " to each other (`make calibrate`'s `drivetrain_lab.tooth_calibration`: paper_realistic seeds 11-14 "
              "at 50, 55 and 60 Hz under the random load, never judged here); otherwise its features type it, or it "
-             "is 'fault, type undetermined'. Rates are of the judged windows (no verdict during the start's ramp or outside the "
-             "speeds the model or the baseline covers).", ""]
+             "is 'fault, type undetermined'. Rates are of the judged windows (no verdict during the start's ramp or "
+             "outside the speeds the model or the baseline covers).", ""]
     for (drivetrain, seed, point), entry in results.items():
         h = entry["healthy"]
         lines += [f"## {drivetrain}, seed {seed}, {condition(point)}", "",
