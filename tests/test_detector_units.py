@@ -925,3 +925,70 @@ def test_the_monitor_withholds_the_type_in_the_windows_that_share_samples_with_a
     assert got[3] == pytest.approx((29.6 - 27.7) / 29.6 / 0.5)  # shares samples with the ramp's last window
     assert got[4] == 0.0
     assert monitor._acceleration(5000, 1000, 29.6) == 0.0  # not adjacent: nothing shared, no change measured
+
+
+# --- the vote on the type --------------------------------------------------------------------------------
+def _fault(fault_type: str, stage: int, confidence: float = 0.8):
+    from fault_detector_node.classifier import Verdict
+    return Verdict(VerdictKind.FAULT, fault_type, stage, confidence, 12.0, f"{fault_type} stage {stage} alone")
+
+
+def test_the_vote_names_the_type_and_stage_most_of_the_last_windows_named():
+    """Agreeing windows pass as they are; a window that names another type takes the majority's, its stage the one
+    most of that type's windows named, its confidence the type's share times their mean confidence."""
+    from fault_detector_node.type_vote import TypeVote
+    vote = TypeVote(4)
+    first = _fault("flank_fracture", 3, 0.9)
+    assert vote.voted(first) is first
+    assert vote.voted(_fault("flank_fracture", 3, 0.7)).stage == 3
+    odd = vote.voted(_fault("root_fracture", 4, 0.95))
+    assert (odd.verdict, odd.fault_type, odd.stage) == (VerdictKind.FAULT, "flank_fracture", 3)
+    assert odd.confidence == pytest.approx(2 / 3 * 0.8) and odd.healthy_distance == 12.0
+    assert odd.summary.startswith("flank_fracture stage 3 by the recent windows (2 of the last 3 windows that named "
+                                  "a type named flank_fracture, 2 of them stage 3); this window alone: root_fracture")
+    staged = vote.voted(_fault("flank_fracture", 4, 0.6))  # flank 3, 3, 4 and a root: stage 3 most
+    assert (staged.fault_type, staged.stage) == ("flank_fracture", 3)
+    # the window four back (flank 3, 0.9) no longer counts: flank 3, root 4, flank 4, root 4 tie; the last named wins
+    tied = vote.voted(_fault("root_fracture", 4, 0.5))
+    assert tied.fault_type == "root_fracture" and tied.stage == 4
+
+
+def test_the_vote_leaves_what_names_no_type_and_forgets_it_in_time():
+    """Healthy windows and faults of undetermined type pass unchanged and hold a judged window's place; a stage
+    undetermined type counts for its type only; clearing forgets everything."""
+    from fault_detector_node.classifier import Verdict
+    from fault_detector_node.type_vote import TypeVote
+    vote = TypeVote(3)
+    vote.voted(_fault("root_fracture", 2))
+    healthy = Verdict(VerdictKind.HEALTHY, "", 0, 0.9, 1.0, "features within the healthy range")
+    untyped = Verdict(VerdictKind.UNDETERMINED, "", 0, 0.7, 14.0, "fault; type undetermined")
+    assert vote.voted(healthy) is healthy and vote.voted(untyped) is untyped
+    alone = _fault("interior_fatigue", 2)  # the root fracture three judged windows back is forgotten
+    assert vote.voted(alone) is alone
+    vote.clear()
+    vote.voted(_fault("flank_fracture", 0))
+    named = vote.voted(_fault("flank_fracture", 0))
+    assert (named.fault_type, named.stage) == ("flank_fracture", 0)
+    vote.voted(_fault("root_fracture", 2))
+    outvoted = vote.voted(_fault("root_fracture", 3))  # root 2 and 3 against flank: root, its last-named stage
+    assert (outvoted.fault_type, outvoted.stage) == ("root_fracture", 3)
+    with pytest.raises(ValueError, match="at least one window"):
+        TypeVote(0)
+
+
+def test_the_monitor_forgets_the_types_it_voted_on_where_the_windows_stop_being_one_state():
+    """A window that cannot be judged (here the declared healthy windows, which get no verdict) and a new baseline
+    clear the vote, so a type named before them no longer outvotes what a later window names; so does a stream that
+    restarts its windows."""
+    classifier = classifier_for_mesh_signals()
+    monitor = WindowMonitor(1.0, 0.5, CHANNEL, AnalysisSettings(), classifier)
+    for _ in range(3):
+        monitor.type_vote.voted(_fault("root_fracture", 4))
+    monitor.declare_healthy(2)
+    events = feed(monitor, mesh_signal(2.0), speed_history(2.0))
+    assert any(e.learned is not None for e in events)
+    flank = _fault("flank_fracture", 2)
+    assert monitor.type_vote.voted(flank) is flank
+    monitor.type_vote.voted(_fault("root_fracture", 4))
+    monitor._restart_windows()  # a gap in the stream, or it went back
+    assert len(monitor.type_vote) == 0

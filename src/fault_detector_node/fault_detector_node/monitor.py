@@ -29,6 +29,7 @@ from .order_tracking import AngleGrid, angle_grid
 from .stream_lag import MAX_LAG, RawWindow, learn_lag
 from .tooth_change import CHANGE_THRESHOLD, ToothChange, tooth_change
 from .tooth_trend import Departure, ToothSignatures, ToothTrend, pinion_turns, signature
+from .type_vote import TypeVote
 
 
 class StreamHistory:
@@ -405,6 +406,7 @@ class WindowMonitor:
         self.machine: FeatureBaseline | None = None  # the machine's own healthy features; None: the calibration's
         self.tooth_trend: ToothTrend | None = None  # the departure from the machine's own pinion average
         self.speed_lag = 0.0  # [s] of the vibration behind the speed stream, the machine's own (stream_lag)
+        self.type_vote = TypeVote()  # the fault type and stage the last judged windows agree on
         self._learning: list[tuple[np.ndarray, float | None]] = []
         self._declared = 0  # windows still to learn the machine's baseline from (0: not learning)
         self._healthy: list[DeclaredWindow] = []
@@ -429,6 +431,7 @@ class WindowMonitor:
         self.baseline, self.machine = baseline.phase, baseline.features
         self.tooth_trend = ToothTrend(baseline.tooth, self.settings.pinion_teeth) if baseline.tooth else None
         self.speed_lag = baseline.speed_lag
+        self.type_vote.clear()  # the types named so far were judged against another baseline
 
     @property
     def machine_baseline(self) -> MachineBaseline | None:
@@ -481,9 +484,10 @@ class WindowMonitor:
 
     def _restart_windows(self) -> None:
         """Drop the samples gathered so far; the tooth trend, which averages consecutive windows, starts again, and so
-        does the speed's change from window to window."""
+        do the speed's change from window to window and the vote on the type."""
         self._buffer = np.empty(0)
         self._last_speed = None  # (first sample, end sample, shaft frequency [Hz], change per second)
+        self.type_vote.clear()
         if self.tooth_trend is not None:
             self.tooth_trend.clear()
 
@@ -659,8 +663,11 @@ class WindowMonitor:
                 tooth = self.tooth_trend.add(average, features.shaft_frequency)
                 verdict = tooth_verdict(verdict, tooth, self.classifier.tooth_signatures, self.settings.pinion_teeth)
         acceleration = self._acceleration(start, n, features.shaft_frequency)
+        if why or (change is not None and change.found):
+            self.type_vote.clear()  # the windows before this one may hold another state of the machine
         if verdict is not None and not why:
-            verdict = straddling(typed_at_running_speed(verdict, acceleration), change, self.window)
+            verdict = straddling(self.type_vote.voted(typed_at_running_speed(verdict, acceleration)), change,
+                                 self.window)
         looks_healthy = verdict is None or verdict.verdict is VerdictKind.HEALTHY
         if self.baseline is None and not why and looks_healthy and len(self._learning) < self.baseline_windows:
             # the phase-portrait and NA4 baseline: the first steady windows that look healthy
