@@ -141,36 +141,19 @@ def rates(rows):
     return out
 
 
-# What moved since the evaluation before it (at commit 262aa52), stated once the run was looked at.
+# What moved since the evaluation before it (at commit eb23f8f), stated once the run was looked at.
 CHANGES = """## What changed since the previous evaluation
 
-- The root-crack stiffness is corrected against the FEM (issue 17, `docs/stiffness_fem.md`): the wedge a root
-  crack undercuts yields at its root on the tooth above (eq. 7 with the gear's own body coefficients), fading over
-  the crack's shadow, and below TRF 3's falling tip the stress spreads at 50 deg instead of 45. Against the
-  open-slit FEM TRF 2 now lies within 7 % (it was 60 %), TRF 3 within 7 % (37 %), TRF 1 within 8 % as before.
-  The largest change is TRF 2's wedge, where a contact meets the pinion tooth first: 15.6-16.1 N/(mm um) instead
-  of 24.7-25.7 (the open slit's 15.4-16.5; a crack whose faces bear, as the contact FEM has it, 24.2-24.4). The
-  calibration (`make calibrate`: the classifier and the tooth signatures) and every evaluation are regenerated
-  from it. The committed bags hold no TRF 1-3 recording; their samples are unchanged, and they are recorded again
-  for the reports of the recalibrated detector.
-- What that did to the detector on the ideal twin: TRF 2, softer where it meets the mesh, is now detected in
-  15.7 % of its windows (0 before): 47.2 % without noise, none at 20 and 10 dB. Most of those are not typed as a
-  root crack (5.6 % right without noise, the rest a flank fracture of undetermined stage or undetermined): the
-  features were calibrated on the same twin, so TRF 2 now sits between healthy and the other types. In the live
-  three-drivetrain graph (`tests/test_plant.py`, motors started from rest) the recalibrated classifier named the
-  window that straddles the end of TFF 2's start-up ramp a root fracture (stage 2, 0.89; flank fractures before
-  and after it): the calibration has no start-up transient in it. The detector now names no type in a window that
-  shares samples with one whose shaft speed changes faster than 10 % per second (a start from rest: about 45 %;
-  the supply sweeps here: up to 5 %), so those windows are faults of undetermined type; no window of these
-  evaluations changes faster. The other
-  classes are unchanged, window for window; the stages 2-4 AUC rises from 0.958 to 0.970 without noise. In the
-  MCSA section TRF 2 without probe noise reveals itself in 33.3 % of windows (23.3 % before), TRF 1 and 3 move by
-  at most 0.6 dB (TRF 3 at 0.005 A shows in 20.0 % of windows, 22.2 % before).
-- On the realistic machines (`docs/machine_evaluation.md`) the tooth trend detects as before: stage 1 under the
-  +-10 % load 70 % (unchanged), under the supply sweep 81 % (79 %), at the rated supply 97 %; no new false alarm.
-  The signatures, learnt again, type stages >= 2 right in 94 % under the load (93 %), 76 % under the sweep (77 %),
-  100 % at the rated supply; TFF 3 and 4 are staged right in 100 % under the load, 67 % under the sweep (71 %);
-  the calibration's machines against each other 73 % (67 %).
+- A fault is now reported with the type and stage most of the last 20 judged windows that named a type named
+  (`fault_detector_node.type_vote`; its length chosen on the tooth signatures' calibration machines under the
+  supply sweep, `docs/model_parameters.md`). On the ideal twin every recording's windows already agreed on their
+  type: this report is the same window for window.
+- On the realistic machines (`docs/machine_evaluation.md`, each against its own baseline) the vote changes what the
+  supply sweep types: stages 2-4 typed right in 85 % of their windows (76 % by each window alone), another type
+  named in 9 % (18 %); TFF 3 and 4 staged right in 74 % (67 %). It also carries a wrong majority: seed 2's TIFF 2
+  under the sweep, named a TIFF in 37 % of its windows alone, is now in 12 %, and seed 1's TFF 3 is staged right in
+  10 % (37 %). At the rated supply and under the +-10 % load the types are as before (100 % and 94 %); detection,
+  false alarms and the ROC curves do not change, since the vote names no fault the window did not find.
 """
 
 
