@@ -969,11 +969,18 @@ def test_the_vote_leaves_what_names_no_type_and_forgets_it_in_time():
     vote.voted(_fault("flank_fracture", 0))
     named = vote.voted(_fault("flank_fracture", 0))
     assert (named.fault_type, named.stage) == ("flank_fracture", 0)
-    vote.voted(_fault("root_fracture", 2))
+    unstaged = vote.voted(_fault("root_fracture", 2))  # flank twice, no stage named: the flank without a stage
+    assert (unstaged.fault_type, unstaged.stage) == ("flank_fracture", 0)
+    assert unstaged.summary.startswith("flank_fracture, stage undetermined by the recent windows (2 of the last 3 "
+                                       "windows that named a type named flank_fracture); this window alone: root")
     outvoted = vote.voted(_fault("root_fracture", 3))  # root 2 and 3 against flank: root, its last-named stage
     assert (outvoted.fault_type, outvoted.stage) == ("root_fracture", 3)
     with pytest.raises(ValueError, match="at least one window"):
         TypeVote(0)
+    alone = TypeVote(1)  # a vote of one window: each window as it names itself
+    alone.voted(_fault("root_fracture", 4))
+    own = _fault("flank_fracture", 2)
+    assert alone.voted(own) is own
 
 
 def test_the_monitor_forgets_the_types_it_voted_on_where_the_windows_stop_being_one_state():

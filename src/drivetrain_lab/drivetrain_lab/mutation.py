@@ -90,6 +90,7 @@ TARGETS = [
     Target("fault_detector_node", "labels.py", DETECTOR_UNIT_TESTS),
     Target("fault_detector_node", "tooth_trend.py", ("tests/test_tooth_trend.py",)),
     Target("fault_detector_node", "stream_lag.py", ("tests/test_stream_lag.py",)),
+    Target("fault_detector_node", "type_vote.py", DETECTOR_UNIT_TESTS),
 ]
 STATUSES = ("killed", "survived", "no tests", "timeout", "suspicious", "skipped", "segfault",
             "check was interrupted by user", "not checked")

@@ -55,7 +55,7 @@ class TypeVote:
         A verdict that names no fault type is returned as it is; so is one that names what the vote names. A fault
         the vote names otherwise takes the vote's type and stage (0: no window of that type named a stage), its
         confidence the share of the typed windows that named that type times their mean confidence."""
-        if verdict.verdict is not VerdictKind.FAULT or not verdict.fault_type:
+        if verdict.verdict is not VerdictKind.FAULT:  # a fault verdict always names its type (Verdict)
             self._named.append(None)
             return verdict
         self._named.append((verdict.fault_type, verdict.stage, verdict.confidence))
