@@ -66,7 +66,7 @@ class TypeVote:
         if (fault_type, stage) == (verdict.fault_type, verdict.stage):
             return verdict
         agreeing = [c for t, _, c in typed if t == fault_type]
-        confidence = len(agreeing) / len(typed) * sum(agreeing) / len(agreeing)
+        confidence = sum(agreeing) / len(typed)  # the type's share of the typed windows times their mean confidence
         named = f"{fault_type} stage {stage}" if stage else f"{fault_type}, stage undetermined"
         of_type = f"{len(agreeing)} of the last {len(typed)} windows that named a type named {fault_type}"
         if stage:
