@@ -977,10 +977,10 @@ def test_the_vote_leaves_what_names_no_type_and_forgets_it_in_time():
     assert (outvoted.fault_type, outvoted.stage) == ("root_fracture", 3)
     with pytest.raises(ValueError, match="at least one window"):
         TypeVote(0)
-    alone = TypeVote(1)  # a vote of one window: each window as it names itself
-    alone.voted(_fault("root_fracture", 4))
+    single = TypeVote(1)  # a vote of one window: each window as it names itself
+    single.voted(_fault("root_fracture", 4))
     own = _fault("flank_fracture", 2)
-    assert alone.voted(own) is own
+    assert single.voted(own) is own
 
 
 def test_the_monitor_forgets_the_types_it_voted_on_where_the_windows_stop_being_one_state():
