@@ -15,7 +15,7 @@ PACKAGES = sorted(p.parent.name for p in SRC.glob("*/package.xml"))
 ROSDEP_KEYS = {"numpy": "python3-numpy", "scipy": "python3-scipy", "numba": "python3-numba", "yaml": "python3-yaml",
                "matplotlib": "python3-matplotlib", "rosbags": "python3-rosbags", "mcap": "python3-mcap",
                "foxglove": "python3-foxglove-sdk-pip", "tqdm": "python3-tqdm", "distributed": "python3-distributed",
-               "pyarrow": "python3-pyarrow"}
+               "pyarrow": "python3-pyarrow", "threadpoolctl": "python3-threadpoolctl"}
 # the ROS packages a Python file may import: every package of the workspace and these from Jazzy
 ROS_PACKAGES = set(PACKAGES) | {"rclpy", "rcl_interfaces", "std_msgs", "sensor_msgs", "diagnostic_msgs",
                                 "rosgraph_msgs", "std_srvs", "ament_index_python", "launch", "launch_ros"}

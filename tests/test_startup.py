@@ -1,4 +1,6 @@
 """Start-up values an executable cannot work with: a one-line refusal with the reason and exit status 2."""
+import subprocess
+import sys
 import time
 
 import pytest
@@ -66,3 +68,26 @@ def test_a_whole_number_for_a_floating_point_parameter_is_taken_as_that_number()
         code, out = stop(proc)
     assert "load 2000.0 N m" in line, line + out
     assert code == 0 and "Traceback" not in out, out
+
+
+BLAS_PROBE = """
+import sys
+import numpy, scipy.linalg  # the BLAS libraries a node has loaded by the time it is made
+from threadpoolctl import threadpool_info
+from drivetrain_ros.node_main import StartupRefused, run_node
+
+def make_node():
+    raise StartupRefused("BLAS threads " + " ".join(str(pool["num_threads"]) for pool in threadpool_info()
+                                                    if pool["user_api"] == "blas"))
+
+sys.exit(run_node(make_node, "the BLAS threads a node is made with", ["blas_probe"]))
+"""
+
+
+def test_every_executable_makes_its_node_with_its_blas_on_one_thread():
+    # the graph's nodes share the cores: a BLAS spread over every core waits for the cores the others hold
+    # (drivetrain_ros.blas); run_node, which every executable starts through, holds it to one thread
+    proc = subprocess.run([sys.executable, "-c", BLAS_PROBE], capture_output=True, text=True, timeout=60)
+    threads = proc.stderr.split("BLAS threads ")[-1].split()
+    assert proc.returncode == 2 and len(threads) >= 2, proc.stderr  # numpy's and scipy's
+    assert set(threads) == {"1"}, proc.stderr

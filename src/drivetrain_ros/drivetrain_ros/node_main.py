@@ -1,8 +1,8 @@
 """Start-up and shutdown shared by the drivetrain-twin executables.
 
 Each executable gets ``--help`` (what it does and its parameters), ROS arguments passed through to rclpy, a
-one-line refusal with exit status 2 for start-up values it cannot work with, and a clean exit on SIGINT/SIGTERM
-without a traceback.
+one-line refusal with exit status 2 for start-up values it cannot work with, a clean exit on SIGINT/SIGTERM
+without a traceback, and its BLAS on one thread (``blas``: the nodes share the cores).
 """
 from __future__ import annotations
 
@@ -19,6 +19,8 @@ from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 
+from .blas import one_blas_thread
+
 
 class StartupRefused(Exception):
     """A node cannot start with the values it was given; the text says which and why."""
@@ -32,6 +34,7 @@ def run_node(make_node: Callable[[], Node], description: str, argv: list[str] | 
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     parser.parse_args(rclpy.utilities.remove_ros_args(argv)[1:])
+    one_blas_thread()
     # Our own SIGINT/SIGTERM handling instead of rclpy's: rclpy's handler shuts the context down at once,
     # and the node could then no longer log its closing summary (rosout needs the context).
     rclpy.init(args=argv, signal_handler_options=SignalHandlerOptions.NO)
