@@ -7,7 +7,8 @@ again. The detector's products are small (a window's 20 000 samples, turns of ab
 thread computes them in microseconds. With one core kept busy, ``bench/detector.py`` measured 18.5-22.4 ms a
 window on OpenBLAS's two threads and 10.2-14.1 ms on one (three interleaved pairs; a dot product of 20 000
 samples after a pause took 9.9 ms against 3 us); on an idle machine the two were alike (9.7-15.3 and 9.8-11.6
-ms). Dask's workers, which run the fleets, hold it to one thread already.
+ms). Dask's workers, which run the fleets, hold it to one thread already; the replay (``replay_bag``) runs alone
+and is left as it is.
 """
 from __future__ import annotations
 

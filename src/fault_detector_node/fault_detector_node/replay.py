@@ -14,7 +14,6 @@ from dataclasses import dataclass, field
 
 from drivetrain_bags.bag import BagError, BagReport, read_messages
 from drivetrain_ros import topics
-from drivetrain_ros.blas import one_blas_thread
 from drivetrain_ros.waveform import MalformedWaveform, from_msg
 
 from .analysis import AnalysisSettings
@@ -189,7 +188,6 @@ def main(argv=None) -> int:
     parser.add_argument("--drivetrain", help="the recorded machine: a packaged preset or a description file (its "
                         "tooth counts, pole pairs and carrier); default: the description the bag holds, else paper")
     args = parser.parse_args(argv)
-    one_blas_thread()  # as the live node's (drivetrain_ros.blas)
 
     def progress(n, log_time_ns):
         print(f"\r[replay] {n} messages, t = {log_time_ns / 1e9:.1f} s", end="", file=sys.stderr, flush=True)
