@@ -24,7 +24,9 @@ from .labels import VerdictKind
 # The judged windows voted over (1 s windows half overlapping: 10.5 s). Chosen on the tooth signatures' calibration
 # machines under the evaluation's supply sweep (sweeps/type_vote_*.yaml): stages 2-4 typed right in 84 % of their
 # windows alone, 94 % over 10 windows, 95 % over 20 and 96 % over 28; the smallest within a point of the best.
-# What the others gave there and on the held-out machines is in docs/model_parameters.md.
+# Those machines' own templates are among the signatures matched: against the other machines' only, as a new
+# machine is typed, no length comes within a point of the best in both typing and TFF 3-4 staging, and 20 is 2.1
+# and 1.3 points under them. What the others gave there and on the held-out machines is in docs/model_parameters.md.
 VOTED_WINDOWS = 20
 
 
